@@ -64,11 +64,14 @@ HEADER = 32
 
 TWO_PI = 2.0 * math.pi
 
-# Compiler options. error_model="numpy": no Python division checks in the loop. fastmath without
-# the no-NaN/no-inf flags, so that a non-finite state still propagates to dy/dt where the solver
-# detects it; the remaining flags (contraction to fused multiply-add, reassociation) change
-# results only at the level of rounding (tests compare with the numpy reference to 1e-12).
-_OPTS = dict(cache=True, error_model="numpy", fastmath={"contract", "reassoc", "nsz", "arcp"})
+# Compiler options. error_model="numpy": no Python division checks in the loop. No fastmath:
+# with contraction to fused multiply-add and reassociation the rounding depended on the CPU
+# (FMA or not, vector width), and an adaptive solver amplifies a rounding change into a new
+# step sequence: at rtol 1e-6 the study's curved-spall rms moved by 7.6e-4 between this
+# machine and NUMBA_CPU_NAME=generic. With IEEE semantics the two give the same bits (checked
+# for the golden cases of tests/regression), at a measured cost of about 10 % per right-hand
+# side evaluation (bench/bench_solver.py: 97 -> 108 ns healthy, 102 -> 111 ns spall).
+_OPTS = dict(cache=True, error_model="numpy", fastmath=False)
 
 
 @njit(**_OPTS)

@@ -366,7 +366,8 @@ def simulate(bearing, operating: Operating, defect=None, *,
              contact: str = "hertz", balls: str = "inertial", solver: str = "dopri5",
              rtol: float = 1e-6, atol=None, damping: float = 200.0, clearance: float = 0.0,
              record_ball_forces: bool = False, oversample: int = 1, progress: bool = False,
-             max_steps: int = 50_000_000, housing=None, slip=None, sensor=None) -> SimulationResult:
+             max_steps: int = 50_000_000, first_step: float | None = None, housing=None, slip=None,
+             sensor=None) -> SimulationResult:
     """Simulate the vibration of a ball bearing, healthy or with an outer-race spall.
 
     The model is the outer-race spall study's (Eqs. 26-30 with the curved pit of Eqs. 37-39),
@@ -417,6 +418,10 @@ def simulate(bearing, operating: Operating, defect=None, *,
         Show a progress bar.
     max_steps : int
         Budget of solver step attempts [-].
+    first_step : float, optional
+        Initial step of the adaptive solver; default None, chosen by the solver (Hairer's
+        starting-step estimate). Shifting it moves every later step: a way to measure how
+        much a result depends on step placement (tests/regression) [s].
     housing : extended.Housing or True, optional
         Pedestal (outer race + housing) mass-spring-damper, two-way coupled to the contacts;
         True for Sawalhi & Randall's values (m_p 6 kg, k_p 15.1 MN/m, c_p 2210.7 N s/m).
@@ -474,6 +479,10 @@ def simulate(bearing, operating: Operating, defect=None, *,
     rtol = _num("rtol", rtol, "a relative tolerance in (0, 0.1)")
     if not 0 < rtol < 0.1:
         raise InputError("rtol", rtol, "a relative tolerance in (0, 0.1)")
+    if first_step is not None:
+        first_step = _num("first_step", first_step, "a positive initial step [s] or None")
+        if not 0 < first_step < duration:
+            raise InputError("first_step", first_step, f"a step in (0, duration = {duration:g} s) or None")
     first_outer = next((d for d in defects if type(d) is OuterRaceSpall), None)
     for d in defects:
         if type(d) is OuterRaceSpall:
@@ -515,7 +524,7 @@ def simulate(bearing, operating: Operating, defect=None, *,
         model.kernel, y0, (0.0, duration + margin), np.array(model.params), solver=solver,
         rhs_py=model.rhs_numpy if solver != "dopri5" else None, fs=fs * q, t_record_start=t_rec,
         record_states=rec_states, record_derivatives=rec_der, rtol=rtol, atol=atol,
-        max_steps=max_steps, progress=progress)
+        max_steps=max_steps, h0=first_step, progress=progress)
 
     st = res.states
     h_disp = h_acc = None
@@ -555,7 +564,7 @@ def simulate(bearing, operating: Operating, defect=None, *,
     op["supported_mass"] = mass
     op["unbalance_amplitude"] = operating.unbalance_amplitude
     options = {"duration": duration, "fs": fs, "discard": discard, "contact": contact, "balls": balls,
-               "solver": solver, "rtol": rtol,
+               "solver": solver, "rtol": rtol, "first_step": first_step,
                "atol": np.asarray(atol, dtype=float).tolist(), "damping": damping,
                "clearance": clearance, "record_ball_forces": bool(record_ball_forces),
                "oversample": oversample,

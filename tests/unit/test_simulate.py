@@ -94,7 +94,11 @@ def test_converges_as_rtol_tightens():
     ref = simulate("skf-7202-bep", op, SPALL, rtol=1e-10, **kw).acceleration[:, 1]
     errs = [rel_rms(simulate("skf-7202-bep", op, SPALL, rtol=r, **kw).acceleration[:, 1], ref)
             for r in (1e-5, 1e-7, 1e-9)]
-    assert errs[0] < 2e-3  # already at rtol = 1e-5 the signal is within 0.2 % rms
+    # Already at rtol = 1e-5 the signal is within 1 % rms. Which error a run carries depends on
+    # where its steps fall: over six first steps (the solver's estimate, 1e-8 ... 1e-6 s) it
+    # was 4.8e-4 ... 2.4e-3 at 1e-5 (and 1.5e-5 ... 7.4e-5 at 1e-7), so the bound is 4x the
+    # largest; the ratios below were 0.14 or less per two decades.
+    assert errs[0] < 1e-2
     assert errs[1] < errs[0] / 3 and errs[2] < errs[1] / 3
 
 
@@ -158,3 +162,21 @@ def test_package_entry_point_is_lazy_and_callable():
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([src, os.environ.get("PYTHONPATH", "")]))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
     assert out.stdout.strip() == "201"
+
+
+def test_first_step_moves_the_steps_not_the_result():
+    # The first step only shifts where the adaptive steps fall (tests/regression uses it to
+    # measure step-placement noise): the signal stays within its tolerance-level error.
+    op = Operating.from_rpm(1500)
+    kw = dict(duration=0.03, discard=0.01, fs=20e3, balls="quasi-static", rtol=1e-9)
+    a = simulate("skf-7202-bep", op, SPALL, **kw)
+    b = simulate("skf-7202-bep", op, SPALL, first_step=1e-8, **kw)
+    assert b.inputs["options"]["first_step"] == 1e-8 and a.inputs["options"]["first_step"] is None
+    assert a.solver_stats["n_steps"] != b.solver_stats["n_steps"]
+    assert rel_rms(b.acceleration[:, 1], a.acceleration[:, 1]) < 1e-4
+
+
+@pytest.mark.parametrize("bad", [-1e-6, 0.0, 1.0, float("nan"), "1e-6"])
+def test_first_step_rejects_bad_values(bad):
+    with pytest.raises(InputError, match="first_step"):
+        simulate("skf-7202-bep", Operating.from_rpm(1500), duration=0.02, discard=0.0, first_step=bad)
