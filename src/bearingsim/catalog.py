@@ -182,6 +182,9 @@ def load_bearing_toml(path: str | Path) -> BallBearing:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError("bearing", str(path), f"a valid TOML file ({exc})") from exc
     table = data.get("bearing", data)
+    if not isinstance(table, dict):
+        raise InputError("bearing.bearing" if "bearing" in data else "bearing", table,
+                         "a [bearing] table of fields such as ball_diameter = \"6.36 mm\"")
     known = {f.name for f in fields(BallBearing)}
     unknown = sorted(set(table) - known)
     if unknown:
@@ -197,9 +200,13 @@ def load_bearing_toml(path: str | Path) -> BallBearing:
                 raise InputError("bearing.n_balls", value, "a whole number >= 3")
             kwargs[key] = value
         elif key == "estimated":
+            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                raise InputError("bearing.estimated", value, "a list of field names, e.g. [\"ball_mass\"]")
             kwargs[key] = tuple(value)
-        else:
+        elif isinstance(value, str):
             kwargs[key] = value
+        else:  # name, source
+            raise InputError(f"bearing.{key}", value, "a text string")
     for required in ("ball_diameter", "pitch_diameter", "n_balls", "inner_groove_radius", "outer_groove_radius"):
         if required not in kwargs:
             raise InputError(f"bearing.{required}", None, "a value (required field)")

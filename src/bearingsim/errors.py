@@ -30,3 +30,20 @@ class InputError(BearingsimError):
 
 class SolverError(BearingsimError):
     """The time integration failed (non-finite state, step-size collapse, step budget)."""
+
+
+class OutputError(BearingsimError):
+    """An output file could not be written (read-only folder, disk full, name too long, ...).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file that was being written.
+    reason : str
+        Why, e.g. ``"No space left on device"``.
+    """
+
+    def __init__(self, path, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"cannot write {self.path}: {reason}")

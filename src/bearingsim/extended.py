@@ -37,6 +37,7 @@ from bearingsim import _kernels as kr
 from bearingsim.defects import BallSpall, InnerRaceSpall, OuterRaceSpall, SpallTable
 from bearingsim.errors import InputError
 from bearingsim.kinematics import characteristic_frequencies
+from bearingsim.limits import check_samples
 from bearingsim.model import Model, drop_node_slopes, outer_constant_table, series_law
 
 DEFECT_TYPES = (OuterRaceSpall, InnerRaceSpall, BallSpall)
@@ -143,8 +144,8 @@ class Slip:
         if self.speed_kind not in SPEED_KINDS:
             raise InputError("slip.speed_kind", self.speed_kind, "one of " + ", ".join(SPEED_KINDS))
         object.__setattr__(self, "speed_frequency", _pos("slip.speed_frequency", self.speed_frequency, "Hz"))
-        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)):
-            raise InputError("slip.seed", self.seed, "a whole number")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
+            raise InputError("slip.seed", self.seed, "a whole number >= 0 (numpy's seeds are non-negative)")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -154,6 +155,8 @@ class Slip:
         dt = 1.0 / bpfo_hz
         if self.speed_kind != "none" and self.speed_fluctuation > 0:
             dt = min(dt, 1.0 / (20.0 * self.speed_frequency))
+        k = check_samples("slip.speed_frequency", self.speed_frequency, (t_end / dt + 2) * (1 + n_balls),
+                          "rows x columns of the slip table") // (1 + n_balls)
         k = int(math.ceil(t_end / dt)) + 2
         t = np.arange(k) * dt
         rng = np.random.default_rng(self.seed)

@@ -17,6 +17,7 @@ import numpy as np
 import scipy.signal
 
 from bearingsim.errors import InputError
+from bearingsim.limits import check_samples
 
 
 def _check_fs(fs: float, field: str = "fs") -> None:
@@ -84,11 +85,17 @@ def resample(x, fs_in: float, fs_out: float, *, max_denominator: int = 1000) -> 
     """
     _check_fs(fs_in, "fs")
     _check_fs(fs_out, "sensor_fs")
+    check_samples("sensor_fs", fs_out, np.size(x) * fs_out / fs_in, "samples x sensor_fs / fs")
     ratio = Fraction(fs_out / fs_in).limit_denominator(max_denominator)
     if ratio.numerator == 0:
         raise InputError("sensor_fs", fs_out, f"a rate not far below the simulation rate {fs_in:g} Hz")
     y = scipy.signal.resample_poly(np.asarray(x, dtype=float), ratio.numerator, ratio.denominator)
     return y, fs_in * ratio.numerator / ratio.denominator
+
+
+#: Largest |SNR| [dB]: 10**(snr/10) must be a float, and 300 dB (a noise 1e-15 of the signal,
+#: below the float64 resolution of the signal itself) is already indistinguishable from none.
+MAX_SNR_DB = 300.0
 
 
 def add_noise(x, snr_db: float, *, seed: int | None = 0) -> np.ndarray:
@@ -105,8 +112,8 @@ def add_noise(x, snr_db: float, *, seed: int | None = 0) -> np.ndarray:
     seed : int or None
         Seed of numpy's default generator (reproducible by default).
     """
-    if not math.isfinite(snr_db):
-        raise InputError("snr_db", snr_db, "a finite signal-to-noise ratio in dB")
+    if not math.isfinite(snr_db) or not -MAX_SNR_DB <= snr_db <= MAX_SNR_DB:
+        raise InputError("snr_db", snr_db, f"a signal-to-noise ratio from -{MAX_SNR_DB:g} to {MAX_SNR_DB:g} dB")
     x = np.asarray(x, dtype=float)
     p_signal = float(np.mean((x - x.mean()) ** 2))
     sigma = math.sqrt(p_signal / 10 ** (snr_db / 10))
@@ -157,6 +164,10 @@ class Sensor:
             raise InputError("sensor.damping_ratio", self.damping_ratio, "a damping ratio between 0 and 1")
         if self.channel not in ("x", "y"):
             raise InputError("sensor.channel", self.channel, "x or y")
+        if self.snr_db is not None and not -MAX_SNR_DB <= self.snr_db <= MAX_SNR_DB:
+            raise InputError("sensor.snr_db", self.snr_db, f"a signal-to-noise ratio from -{MAX_SNR_DB:g} to {MAX_SNR_DB:g} dB")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
+            raise InputError("sensor.seed", self.seed, "a whole number >= 0 (numpy's seeds are non-negative)")
 
     def to_dict(self) -> dict:
         return asdict(self)

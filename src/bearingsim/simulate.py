@@ -18,12 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-from bearingsim._files import atomic_output
+from bearingsim._files import atomic_output, write_bytes_atomic
 from bearingsim.catalog import get_entry, list_bearings
 from bearingsim.defects import OuterRaceSpall
 from bearingsim.errors import InputError
 from bearingsim.geometry import BallBearing
 from bearingsim.kinematics import characteristic_frequencies
+from bearingsim.limits import check_samples
 from bearingsim.model import BALLS, CONTACTS, Model, build_model
 
 #: Solver names (see ``bearingsim.solve.SOLVERS``).
@@ -313,8 +314,9 @@ class SimulationResult:
         if path.is_dir():
             raise InputError("out", str(path), "a file path, not a folder")
         ds = self.to_xarray()
-        with atomic_output(path) as tmp:
-            ds.to_netcdf(tmp, engine="h5netcdf")
+        # Serialised in memory, then written by Python: on a full disk HDF5's own writes fail in
+        # its close path and crash the process (issue 15); from memory a full disk is one error.
+        write_bytes_atomic(path, ds.to_netcdf(engine="h5netcdf"))
         return path
 
 
@@ -358,6 +360,8 @@ def check_time_axis(duration, fs, discard) -> tuple[float, float, float]:
         raise InputError("duration", duration, f"longer than discard = {discard:g} s")
     if (duration - discard) * fs < 2:
         raise InputError("fs", fs, f"at least 2 samples after the discard ({2 / (duration - discard):g} Hz)")
+    # The solver records the whole run, discard included (bearingsim.limits).
+    check_samples("fs", f"{fs:g} Hz for a duration of {duration:g} s", duration * fs, "duration x fs")
     return duration, fs, discard
 
 

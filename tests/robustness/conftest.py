@@ -42,3 +42,45 @@ def time_limit(seconds: float):
 def limit():
     """The :func:`time_limit` context manager, as a fixture."""
     return time_limit
+
+
+def _mount(target, options: str) -> bool:
+    import os
+    import subprocess
+
+    if not hasattr(os, "geteuid") or os.geteuid() != 0:
+        return False
+    try:
+        r = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(target)],
+                           capture_output=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return False
+    return r.returncode == 0
+
+
+def _umount(target) -> None:
+    import subprocess
+
+    subprocess.run(["umount", str(target)], capture_output=True, timeout=10)
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 1 MiB tmpfs (a full disk after 1 MiB); skipped where mounting is not allowed."""
+    target = tmp_path / "small"
+    target.mkdir()
+    if not _mount(target, "size=1m"):
+        pytest.skip("mounting a tmpfs needs root and a mount-capable container")
+    yield target
+    _umount(target)
+
+
+@pytest.fixture
+def read_only_dir(tmp_path):
+    """A folder on a read-only file system (a tmpfs mounted ro); skipped where not allowed."""
+    target = tmp_path / "ro"
+    target.mkdir()
+    if not _mount(target, "ro,size=1m"):
+        pytest.skip("mounting a read-only tmpfs needs root and a mount-capable container")
+    yield target
+    _umount(target)

@@ -4,7 +4,9 @@ stderr and exit status 2 (never a traceback)."""
 
 from __future__ import annotations
 
+import os
 import sys
+import warnings
 
 import typer
 
@@ -32,27 +34,72 @@ _sweep.register(app)
 _reproduce.register(app)
 
 
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _os_error_line(exc: OSError) -> str:
+    """"PATH: reason" for an OS error (read-only folder, disk full, name too long, ...)."""
+    from bearingsim._files import os_reason
+
+    where = exc.filename if exc.filename is not None else ""
+    reason = os_reason(exc)
+    return f"{where}: {reason}" if where else reason
+
+
 def main(argv: list[str] | None = None) -> None:
-    """Console-script entry point."""
+    """Console-script entry point: the one place where a command's errors become one line.
+
+    Exit status: 0 success; 1 a command's own "some cases failed" status, or an internal error
+    (a bug: one line, the traceback with BEARINGSIM_TRACEBACK=1); 2 bad input or an output that
+    cannot be written (disk full, read-only, name too long), also a usage error; 130 interrupted.
+    Library warnings are held back while the command runs and printed as one line each after
+    it succeeds, so that nothing comes before an ``error:`` line.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")
+        code = _run(argv)
+    if code in (0, 1, None):
+        seen = set()
+        for w in caught:
+            line = f"warning: {w.category.__name__}: {_one_line(w.message)}"
+            if line not in seen:
+                seen.add(line)
+                typer.echo(line, err=True)
+    if code:
+        sys.exit(code)
+
+
+def _run(argv: list[str] | None) -> int:
+    """Run the command; returns the exit status after printing an error line if there is one."""
     try:
         code = app(args=argv, standalone_mode=False)
         # Non-standalone click returns the code of a `typer.Exit(code)` instead of exiting.
-        if isinstance(code, int) and code:
-            sys.exit(code)
+        return code if isinstance(code, int) else 0
     except BearingsimError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        sys.exit(2)
+        typer.echo(f"error: {_one_line(exc)}", err=True)
+        return 2
     except (typer.Exit, SystemExit) as exc:
         code = getattr(exc, "exit_code", getattr(exc, "code", 0))
-        sys.exit(code)
+        return code if isinstance(code, int) else (0 if code is None else 1)
     except (KeyboardInterrupt, typer.Abort):
         typer.echo("aborted", err=True)
-        sys.exit(130)
+        return 130
+    except OSError as exc:  # a file we read or write: name it and say why
+        typer.echo(f"error: {_one_line(_os_error_line(exc))}", err=True)
+        return 2
+    except MemoryError:
+        typer.echo("error: out of memory (use a shorter duration, a lower sample rate or a smaller file)", err=True)
+        return 2
     except Exception as exc:
         # Usage errors (missing or unknown option, bad choice). Recent typer versions vendor
         # their own copy of click, so recognise click's exception by its interface rather than
         # by class; print it as one line like every other input error.
         if callable(getattr(exc, "format_message", None)) and isinstance(getattr(exc, "exit_code", None), int):
-            typer.echo(f"error: {exc.format_message()}", err=True)
-            sys.exit(exc.exit_code)
-        raise
+            typer.echo(f"error: {_one_line(exc.format_message())}", err=True)
+            return exc.exit_code
+        if os.environ.get("BEARINGSIM_TRACEBACK"):
+            raise
+        typer.echo(f"error: internal error, please report it: {type(exc).__name__}: {_one_line(exc)} "
+                   "(BEARINGSIM_TRACEBACK=1 shows where)", err=True)
+        return 1

@@ -11,6 +11,7 @@ import numpy as np
 import typer
 
 from bearingsim import __version__
+from bearingsim._files import check_output
 from bearingsim.cli._common import emit_json
 from bearingsim.errors import InputError
 from bearingsim.units import parse_quantity
@@ -78,6 +79,8 @@ def _read_config(path: str | None) -> dict:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError("config", path, f"a valid TOML file ({exc})") from exc
     table = data.get("simulate", data)
+    if not isinstance(table, dict):
+        raise InputError("config.simulate", table, "a [simulate] table of options such as rpm = \"1500 rpm\"")
     out = {}
     for key, value in table.items():
         name = key.replace("-", "_")
@@ -87,8 +90,36 @@ def _read_config(path: str | None) -> dict:
     return out
 
 
+# Allowed ranges of numeric options whose meaning has a sign or a bound: (low, high, what).
+# Seeds go to numpy's generators, which take whole numbers from 0 to 2**128 - 1; a value
+# refused here would otherwise be silently ignored (a negative jitter read as none) or a crash.
+RANGES: dict[str, tuple[float, float, str]] = {
+    "slip_jitter": (0.0, 0.2, "a fraction of the ball spacing from 0 to 0.2"),
+    "speed_fluctuation": (0.0, 0.5, "a relative speed fluctuation from 0 to 0.5 (exclusive)"),
+    "slip_seed": (0, 2 ** 128 - 1, "a whole number from 0 to 2**128 - 1"),
+    "noise_seed": (0, 2 ** 128 - 1, "a whole number from 0 to 2**128 - 1"),
+    # 10**(snr/10) must stay a float; 300 dB is a noise 1e-15 of the signal, far below float64
+    # resolution of the signal itself, so nothing larger is meaningful.
+    "snr": (-300.0, 300.0, "a signal-to-noise ratio from -300 to 300 dB"),
+    "sensor_damping": (0.0, 1.0, "a damping ratio between 0 and 1"),
+}
+
+
+def _check_range(name: str, value):
+    if value is None or name not in RANGES:
+        return value
+    low, high, what = RANGES[name]
+    if not low <= value <= high or (name == "speed_fluctuation" and value >= high):
+        raise InputError(name.replace("_", "-"), value, what)
+    return value
+
+
 def _parse(name: str, value):
-    """A raw option value (flag string or TOML value) to its SI / Python value."""
+    """A raw option value (flag string or TOML value), checked, to its SI / Python value."""
+    return _check_range(name, _parse_raw(name, value))
+
+
+def _parse_raw(name: str, value):
     kind = OPTIONS[name][0]
     field = name.replace("_", "-")
     if value is None:
@@ -169,7 +200,12 @@ def run_from_options(o: dict, *, progress: bool = False):
     from bearingsim.sensor import Sensor
     from bearingsim.simulate import Operating, simulate
 
+    from bearingsim.limits import check_samples
+
     entry = get_entry(o["bearing"])
+    # Sizes that only show late in the run (after the integration), checked first.
+    if o["sensor_fs"] is not None and o["duration"] is not None:
+        check_samples("sensor-fs", o["sensor_fs"], o["duration"] * o["sensor_fs"], "duration x sensor-fs")
     if o["rpm"] <= 0:
         raise InputError("rpm", o["rpm"] * 60, "a positive shaft speed, e.g. 1500 rpm")
     kinds = [k.strip() for k in o["defect"].replace(",", "+").split("+") if k.strip()]
@@ -297,18 +333,18 @@ def simulate_cmd(
     """Simulate a ball bearing (healthy or with an outer-race spall) and save the vibration."""
     flags = {k: v for k, v in locals().items() if k in OPTIONS}
     o = resolve_options(flags, config)
-    for key in ("out", "plot"):
-        if o[key] is None:
-            continue
-        if not Path(o[key]).resolve().parent.is_dir():
-            raise InputError(key, o[key], "a file in an existing folder")
-        if Path(o[key]).is_dir():
-            raise InputError(key, o[key], "a file path, not a folder")
+    # Everything about the outputs is checked before the simulation runs (issue 15).
+    inputs = [config] + ([o["bearing"]] if o["bearing"] and Path(o["bearing"]).suffix == ".toml" else [])
+    for key, suffix in (("out", ".tmp"), ("plot", ".png")):
+        if o[key] is not None:
+            check_output(o[key], key, inputs=inputs, suffix=suffix)
     # The readers pick the format by extension: a NetCDF file named .txt could not be read back.
     if o["out"] is not None and Path(o["out"]).suffix.lower() not in (".nc", ".nc4", ".netcdf"):
         raise InputError("out", o["out"], "a NetCDF file name ending in .nc")
     if o["plot"] is not None and Path(o["plot"]).suffix.lower() != ".png":
         raise InputError("plot", o["plot"], "a file name ending in .png")
+    if o["out"] is not None and o["plot"] is not None and Path(o["out"]).resolve() == Path(o["plot"]).resolve():
+        raise InputError("plot", o["plot"], "a file other than --out")
     result = run_from_options(o, progress=progress)
     if o["out"] is not None:
         result.save(o["out"])
