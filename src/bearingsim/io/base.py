@@ -104,6 +104,17 @@ def check_samples(values: object, field_name: str) -> np.ndarray:
     return np.ascontiguousarray(x)
 
 
+def check_size(n_samples: int, field_name: str, path) -> None:
+    """Refuse a file that declares more samples than ``bearingsim.limits.MAX_SAMPLES``, before
+    reading them (a few KB of compressed NetCDF or NPZ can declare gigabytes)."""
+    from bearingsim.limits import MAX_SAMPLES
+
+    if n_samples > MAX_SAMPLES:
+        raise InputError(field_name, f"{n_samples} samples in {path}",
+                         f"at most {MAX_SAMPLES:.0e} samples (bearingsim.limits: a record this size "
+                         "would not fit a workstation's memory through the analysis)")
+
+
 def check_file(path: str | Path) -> Path:
     """An existing, non-empty regular file."""
     p = Path(path)

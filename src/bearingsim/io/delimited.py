@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from bearingsim.errors import InputError
-from bearingsim.io.base import Signal, check_file, check_fs, check_samples, unreadable
+from bearingsim.io.base import Signal, check_file, check_fs, check_samples, check_size, unreadable
 from bearingsim.io.timeaxis import fs_from_times
 
 _TIME_NAMES = ("time", "t", "time_s", "time [s]", "time(s)", "time (s)", "seconds", "s")
@@ -52,7 +53,7 @@ def read_csv(path, *, fs=None, column: str | int | None = None, time_column: str
     """
     p = check_file(path)
     try:
-        with open(p, encoding="utf-8") as fh:
+        with open(p, encoding="utf-8-sig") as fh:  # -sig: a UTF-8 BOM is not part of the first name
             first = fh.readline()
             while first and not first.strip():
                 first = fh.readline()
@@ -65,10 +66,13 @@ def read_csv(path, *, fs=None, column: str | int | None = None, time_column: str
     header = not all(_is_number(t) for t in tokens if t)
     names = tokens if header else [str(i) for i in range(len(tokens))]
     try:
-        data = np.loadtxt(p, delimiter=delim, skiprows=1 if header else 0, ndmin=2, dtype=np.float64,
-                          encoding="utf-8")
-    except (ValueError, UnicodeDecodeError) as exc:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # e.g. "input contained no data": an error of the file
+            data = np.loadtxt(p, delimiter=delim, skiprows=1 if header else 0, ndmin=2, dtype=np.float64,
+                              encoding="utf-8-sig")
+    except (ValueError, UnicodeDecodeError, UserWarning) as exc:
         raise unreadable(p, "numeric delimited text file", exc) from exc
+    check_size(int(data.shape[0]), "file", p)
     if data.shape[0] == 0:
         raise InputError("file", str(path), "a text file with at least two rows of numbers")
     if data.shape[1] != len(names):

@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 
 import numpy as np
 
 from bearingsim.errors import InputError
-from bearingsim.io.base import Signal, check_file, check_fs, check_samples, unreadable
+from bearingsim.io.base import Signal, check_file, check_fs, check_samples, check_size, unreadable
 from bearingsim.io.timeaxis import fs_from_times
 
 DEFAULT_VARIABLE = "accel_y"
@@ -49,7 +50,12 @@ def read_netcdf(path, *, fs=None, channel: str | None = None) -> Signal:
 
     p = check_file(path)
     try:
-        ds = xr.open_dataset(p, engine="h5netcdf", decode_times=False, decode_timedelta=False)
+        # phony_dims: plain HDF5 files without dimension scales open (h5netcdf otherwise warns
+        # and refuses); every other library warning is an error of this file, not console noise.
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            ds = xr.open_dataset(p, engine="h5netcdf", decode_times=False, decode_timedelta=False,
+                                 phony_dims="access")
     except Exception as exc:  # OSError on truncated/corrupt HDF5, ValueError on other formats
         raise unreadable(p, "NetCDF4 file", exc) from exc
     with ds:
@@ -62,6 +68,7 @@ def read_netcdf(path, *, fs=None, channel: str | None = None) -> Signal:
         da = ds[var]
         if da.ndim != 1:
             raise InputError(var, f"dimensions {da.dims}", "a 1-D variable on the time coordinate")
+        check_size(int(da.size), var, p)
         try:
             values = da.values
         except Exception as exc:  # truncated data chunks surface only when read
@@ -90,7 +97,10 @@ def read_netcdf(path, *, fs=None, channel: str | None = None) -> Signal:
             raise InputError("fs", None, f"a sampling rate (variable {var} has no time coordinate)")
         shaft = attrs.get("shaft_hz")
         if shaft is None and "rpm" in attrs:
-            shaft = float(attrs["rpm"]) / 60.0
+            try:
+                shaft = float(attrs["rpm"]) / 60.0
+            except (TypeError, ValueError) as exc:
+                raise InputError("rpm", attrs["rpm"], "a shaft speed attribute in rev/min (a number)") from exc
         if shaft is not None:
             try:
                 shaft = float(shaft)

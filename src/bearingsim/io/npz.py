@@ -7,10 +7,19 @@ import math
 import numpy as np
 
 from bearingsim.errors import InputError
-from bearingsim.io.base import Signal, check_file, check_fs, check_samples, unreadable
+from bearingsim.io.base import Signal, check_file, check_fs, check_samples, check_size, unreadable
 
 _DATA_KEYS = ("x", "signal", "samples", "data", "accel", "accel_y")
 _META_KEYS = ("fs", "shaft_hz", "units", "rpm", "t", "time")
+
+
+def _declared_size(z, key: str) -> int:
+    """Number of elements the .npy header of ``key`` in an open NpzFile declares."""
+    with z.zip.open(key + ".npy") as f:
+        version = np.lib.format.read_magic(f)
+        read = np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
+        shape, _fortran, _dtype = read(f)
+    return int(np.prod(shape, dtype=object))
 
 
 def read_npz(path, *, fs=None, channel: str | None = None) -> Signal:
@@ -32,8 +41,13 @@ def read_npz(path, *, fs=None, channel: str | None = None) -> Signal:
     """
     p = check_file(path)
     try:
-        with np.load(p, allow_pickle=False) as z:
+        # Our own handle, so that it is closed also when numpy fails on a corrupt archive.
+        with open(p, "rb") as fh, np.load(fh, allow_pickle=False) as z:
+            for k in z.files:  # sizes from the .npy headers, before anything is decompressed
+                check_size(_declared_size(z, k), k, p)
             arrays = {k: z[k] for k in z.files}
+    except InputError:
+        raise
     except Exception as exc:  # BadZipFile, ValueError (pickled), OSError, EOFError on truncation
         raise unreadable(p, ".npz archive", exc) from exc
     if channel is not None:

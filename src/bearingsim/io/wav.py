@@ -4,11 +4,12 @@ fractions of full scale (unit ``"FS"``) unless a calibration is applied afterwar
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
 from bearingsim.errors import InputError
-from bearingsim.io.base import Signal, check_file, check_fs, check_samples, unreadable
+from bearingsim.io.base import Signal, check_file, check_fs, check_samples, check_size, unreadable
 
 
 def read_wav(path, *, fs=None, channel: str | int | None = None) -> Signal:
@@ -32,7 +33,17 @@ def read_wav(path, *, fs=None, channel: str | int | None = None) -> Signal:
 
     p = check_file(path)
     try:
-        rate, data = scipy.io.wavfile.read(p)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            rate, data = scipy.io.wavfile.read(p)
+            # A data chunk shorter than its header says is a truncated file, not a short record
+            # (scipy only warns); unknown non-data chunks (LIST, ...) are harmless.
+            for w in caught:
+                if "EOF" in str(w.message) or "prematurely" in str(w.message):
+                    raise EOFError(f"truncated: {w.message}")
+            check_size(int(np.size(data)), "file", p)
+    except InputError:
+        raise
     except Exception as exc:  # ValueError, EOFError, struct.error on corrupt or truncated files
         raise unreadable(p, "WAV file", exc) from exc
     data = np.asarray(data)
