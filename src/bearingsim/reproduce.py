@@ -449,6 +449,13 @@ def parse_measured(items) -> dict[float, str]:
             raise InputError("measured", item, "RPM=path with RPM one of 1500, 1800, 2100")
         if not Path(path).is_file():
             raise InputError("measured", path, "an existing file")
+        # Read it now: a bad record must stop the run before 20 s of simulation, with exit 2.
+        from bearingsim.io import read_signal
+
+        try:
+            read_signal(path)
+        except InputError as exc:
+            raise InputError("measured", item, f"a record read_signal can read ({exc})") from exc
         out[rpm] = path
     return out
 

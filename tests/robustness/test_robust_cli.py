@@ -209,3 +209,13 @@ def test_warnings_are_held_back_before_an_error_and_shown_after_success(cli, mon
     monkeypatch.setattr(info, "characteristic_frequencies", warns)
     r = cli("frequencies")
     assert r.code == 0 and r.err.strip() == "warning: UserWarning: a library notice"
+
+
+def test_reproduce_checks_a_measured_record_first(cli, tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,accel\n0,abc\n")
+    t0 = time.perf_counter()
+    with time_limit(20.0):
+        r = cli("reproduce", "--fast", "--out", str(tmp_path / "study"), "--measured", f"1500={bad}", "--no-progress")
+    one_error_line(r, "measured", "bad.csv")
+    assert time.perf_counter() - t0 < 20 and not (tmp_path / "study").exists()

@@ -147,6 +147,47 @@ def _mp_context():
     return ctx
 
 
+#: How often a worker checks that its driver is alive [s] (the fallback to the parent-death
+#: signal; a second is short beside a case and costs nothing).
+WATCHDOG_SECONDS = 1.0
+
+
+def _die_with_driver(driver_pid: int) -> None:
+    """Process-pool initializer: end this worker when the driver dies (kill -9 included).
+
+    Linux: the kernel sends SIGKILL when the worker's parent (the fork server, which itself
+    exits when the driver's end of its pipe closes) dies (prctl PR_SET_PDEATHSIG). Everywhere: a
+    daemon thread checks once a second that the driver still exists, for a worker stuck
+    between cases or forked by a parent that outlives the driver.
+    """
+    import signal
+    import threading
+
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            pr_set_pdeathsig = 1
+            libc.prctl(pr_set_pdeathsig, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover - no libc prctl: the thread remains
+            pass
+        if os.getppid() == 1:  # the parent died before prctl took effect
+            os._exit(1)
+
+    def watch():
+        while True:
+            time.sleep(WATCHDOG_SECONDS)
+            try:
+                os.kill(driver_pid, 0)
+            except ProcessLookupError:
+                os._exit(1)
+            except PermissionError:  # exists, owned by someone else: not ours any more
+                os._exit(1)
+
+    threading.Thread(target=watch, name="bearingsim-driver-watchdog", daemon=True).start()
+
+
 class LocalPool:
     """A ``concurrent.futures.ProcessPoolExecutor`` with a bounded number of cases in flight.
 
@@ -164,7 +205,8 @@ class LocalPool:
     def _new_pool(self) -> cf.ProcessPoolExecutor:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
-        self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=_mp_context())
+        self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=_mp_context(),
+                                            initializer=_die_with_driver, initargs=(os.getpid(),))
         return self._pool
 
     def run(self, execute: Execute, tasks: list[CaseInputs]) -> Iterator[tuple[CaseInputs, Outcome]]:
@@ -243,12 +285,11 @@ class DaskCluster:
             from distributed import Client
         except ImportError as exc:  # pragma: no cover - distributed is a dependency
             raise InputError("--scheduler", address, "an installed dask.distributed") from exc
-        if not isinstance(address, str) or "://" not in address:
-            raise InputError("--scheduler", address, "a scheduler address such as tcp://10.0.0.5:8786")
+        check_scheduler_address(address)
         self.name = f"dask:{address}"
         try:
             self.client = Client(address, timeout=f"{timeout}s")
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:
             raise InputError("--scheduler", address,
                              f"the address of a running Dask scheduler (could not connect: {exc})") from exc
         try:
@@ -302,13 +343,40 @@ def default_workers() -> int:
         return os.cpu_count() or 1
 
 
+#: Protocols of a Dask scheduler address that distributed can connect to.
+SCHEDULER_PROTOCOLS = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+
+
+def check_scheduler_address(address) -> None:
+    """Raise InputError unless ``address`` is PROTOCOL://HOST:PORT with a known protocol and a
+    port from 1 to 65535 (``tcp://``, ``tcp://host:notaport`` and ``http://...`` are refused
+    here in one line instead of as a traceback from inside distributed)."""
+    import urllib.parse
+
+    allowed = "a Dask scheduler address PROTOCOL://HOST:PORT, e.g. tcp://10.0.0.5:8786 (protocol one of " \
+              + ", ".join(SCHEDULER_PROTOCOLS) + ")"
+    if not isinstance(address, str) or "://" not in address or len(address) > 255:
+        raise InputError("--scheduler", address, allowed)
+    try:
+        parts = urllib.parse.urlsplit(address)
+        port = parts.port
+    except ValueError:
+        raise InputError("--scheduler", address, allowed) from None
+    if parts.scheme not in SCHEDULER_PROTOCOLS:
+        raise InputError("--scheduler", address, allowed)
+    if parts.scheme == "inproc":
+        return
+    if not parts.hostname or port is None or not 1 <= port <= 65535 or parts.path not in ("", "/") \
+            or parts.query or parts.fragment or parts.username:
+        raise InputError("--scheduler", address, allowed)
+
+
 def check_executor_options(workers: int | None = None, scheduler: str | None = None) -> None:
     """Raise InputError for a bad ``--workers`` / ``--scheduler`` pair (before any store is made)."""
-    if scheduler:
+    if scheduler is not None:
         if workers is not None:
             raise InputError("--workers", workers, "nothing with --scheduler (the cluster's workers run the cases)")
-        if not isinstance(scheduler, str) or "://" not in scheduler:
-            raise InputError("--scheduler", scheduler, "a scheduler address such as tcp://10.0.0.5:8786")
+        check_scheduler_address(scheduler)
         return
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 0):
         raise InputError("--workers", workers, "a whole number >= 0 (0 runs in this process)")

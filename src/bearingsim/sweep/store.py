@@ -32,6 +32,7 @@ import hashlib
 import json
 import math
 import os
+import re
 import shutil
 import socket
 import time
@@ -43,6 +44,7 @@ from typing import Iterable
 import numpy as np
 
 import bearingsim
+from bearingsim._files import os_reason
 from bearingsim.errors import InputError
 from bearingsim.sweep.cases import Case
 from bearingsim.sweep.config import Sweep
@@ -152,16 +154,19 @@ class SweepStore:
         path = Path(path)
         if path.exists() and not path.is_dir():
             raise InputError("--out", str(path), "a folder path for the Zarr dataset (a file is in the way)")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        lock = open(path.parent / f".{path.name}.lock", "w")
         try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            lock.close()
-            raise InputError("--out", str(path), "a dataset no other sweep is writing (another run holds its lock)")
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError("--out", str(path), f"a dataset in a folder that can be created ({os_reason(exc)})") from None
+        lock = _acquire_lock(path)
         try:
-            for stale in path.parent.glob(f".{path.name}.tmp-*"):  # a creation killed midway
-                shutil.rmtree(stale, ignore_errors=True)
+            # The lock is held: any temporary of this very store is a creation killed midway.
+            # Matched exactly (a name such as '*' or '[ab]' must not match other stores' temps).
+            real = path.resolve()
+            stale_name = re.compile(r"\." + re.escape(real.name) + r"\.tmp-\d+\Z")
+            for stale in real.parent.iterdir():
+                if stale_name.match(stale.name):
+                    shutil.rmtree(stale, ignore_errors=True)
             if not path.exists():
                 _create(path, sweep, cases, windowing)
             else:
@@ -170,13 +175,13 @@ class SweepStore:
                 stray.unlink(missing_ok=True)
             return cls(path, sweep, cases, windowing, lock)
         except BaseException:
-            lock.close()
+            _release_lock(lock)
             raise
 
     def close(self) -> None:
-        """Release the lock."""
+        """Release the lock (and remove its file, so that no lock file stays behind)."""
         if self._lock is not None:
-            self._lock.close()
+            _release_lock(self._lock)
             self._lock = None
 
     def __enter__(self):
@@ -373,6 +378,47 @@ class SweepStore:
         return c
 
 
+def _lock_path(path: Path) -> Path:
+    """The lock file of a store: named after its resolved path, so that every spelling of the
+    same store (a symlink, ``a/../b``) takes the same lock."""
+    real = path.resolve()
+    return real.parent / f".{real.name}.lock"
+
+
+def _acquire_lock(path: Path):
+    """Open and flock the store's lock file (InputError if another run holds it).
+
+    The file is removed when the lock is released; a run that opened the file just before it
+    was removed would hold a lock on a deleted file, so after locking, the file on disk must
+    still be the one locked, otherwise try again.
+    """
+    lock_path = _lock_path(path)
+    for _ in range(100):  # each retry means another run released the lock meanwhile
+        try:
+            lock = open(lock_path, "a")
+        except OSError as exc:
+            raise InputError("--out", str(path), f"a dataset in a writable folder ({os_reason(exc)})") from None
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.close()
+            raise InputError("--out", str(path), "a dataset no other sweep is writing (another run holds its lock)")
+        try:
+            same = os.stat(lock_path).st_ino == os.fstat(lock.fileno()).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            return lock
+        lock.close()
+    raise InputError("--out", str(path), "a dataset whose lock can be taken (it kept changing hands)")
+
+
+def _release_lock(lock) -> None:
+    with contextlib.suppress(OSError):
+        os.unlink(lock.name)  # while still holding it: see _acquire_lock
+    lock.close()
+
+
 def _now() -> str:
     return time.strftime("%Y-%m-%dT%H:%M:%S%z")
 
@@ -408,6 +454,7 @@ def _create(path: Path, sweep: Sweep, cases: tuple[Case, ...], windowing: Window
         "created_on": socket.gethostname(),
         "complete": False,
     })
+    path = path.resolve()  # a symlinked alias creates its target (stale temps are found there)
     tmp = path.parent / f".{path.name}.tmp-{os.getpid()}"
     if tmp.exists():
         shutil.rmtree(tmp)
