@@ -1,61 +1,63 @@
-"""Outer race, inner race, ball or none, from the squared envelope spectrum, with the evidence.
+"""Outer race, inner race, ball or none, from three squared envelope spectra, with the evidence.
 
-One method for every record (no per-file thresholds); docs/analysis.md explains each step:
+One method for every record, no per-record or per-data-set thresholds (docs/analysis.md):
 
-1. Shaft speed: given, stored in the file, or estimated from the raw spectrum
-   (:func:`bearingsim.signal.estimate_shaft_speed`). A given speed is checked against the
-   spectrum and a disagreement is reported as a warning.
-2. Two squared envelope spectra (Randall & Antoni, MSSP 25 (2011) 485-520, Sect. 3.3): of the
-   whole band, and of the band of largest spectral kurtosis (fast kurtogram, Antoni 2007) no
-   narrower than 3 x the highest fault frequency.
-3. In each, the significant peaks (above the local median floor by the threshold at which noise
-   gives a false peak in the range with probability ``false_alarm``) are labelled
-   (:func:`bearingsim.peaks.label_peaks`) and, per fault type, the harmonics that share one slip
-   are collected: outer BPFO (+- fr sidebands), inner BPFI (+- fr sidebands; shaft harmonics
-   belong to it: the defect turns with the shaft through the load zone), ball BSF harmonics,
-   odd and even (2xBSF, +- FTF sidebands; FTF lines belong to it: the ball goes round with the
-   cage). A carrier
-   line within two bins of a harmonic of the measured shaft speed or of the line frequency is
-   not counted (most machines have those), provided the raw spectrum shows the shaft line or
-   the mains line itself.
-4. A fault type is *detected* when at least two of its harmonics are found (or one with two
-   sidebands). It is *dominant* when its strongest harmonic is at least ``min_dominance_db``
-   (6 dB: twice the amplitude) above every peak it does not explain. A diagnosis needs both;
-   otherwise the answer is ``none``, with the partial evidence listed.
-5. Confidence of a fault: strength x dominance, each in [0, 1):
-   strength = min(1, harmonics / 3) * (1 - 10^(-margin/20)), margin = dB of the strongest
-   harmonic above the threshold; dominance = 1 - 10^(-D/20), D the dominance in dB.
-   The confidence of ``none`` is 1 - the largest strength of any fault type.
-   Of the two spectra, the one giving the more confident answer is reported.
+1. **Shaft speed**: given, stored in the file, or estimated from the spectrum
+   (:func:`bearingsim.signal.estimate_shaft_speed`); a given speed is checked against the
+   spectrum and a disagreement is a warning.
+2. **Three routes** to a squared envelope spectrum, Smith & Randall's (MSSP 64-65 (2015)
+   100-131, Sect. 3): ``drs`` - discrete/random separation by linear prediction
+   (:func:`~bearingsim.signal.prewhiten.ar_residual`), then the fast kurtogram's band (Antoni
+   2007) of the residual; ``cpw`` - cepstrum pre-whitening of the whole band; ``raw`` - the raw
+   signal, whole band.
+3. **Evidence** in each (:mod:`bearingsim.evidence`): every fault of the bearing, of any other
+   bearing on the shaft (``other_bearings``), and the shaft and mains harmonics compete for the
+   significant lines; a fault is *present* when its harmonic comb (carriers at one slip,
+   sidebands of any order its modulation explains) beats 42 surrogate combs by a margin set by
+   a measured false-alarm probability.
+4. **Decision**: the strongest fault of the bearing present in a route that removed the
+   discrete part of the signal (``drs``, ``cpw``); only when neither shows one, the raw route's.
+   The raw envelope also carries the modulation of discrete components (gears, electrical,
+   looseness), which can imitate a fault comb; a real bearing fault is random-impulsive and
+   survives the separation. ``none`` when no route shows a fault of the bearing.
+5. **Confidence** of a fault: E / (E + max(E_min, C)), E its excess over the surrogates, E_min the
+   presence margin, C the excess of the strongest source present that the fault does not
+   explain (shaft harmonics belong to an inner-race fault, which the shaft turns through the
+   load zone; the cage's lines to a ball fault). 0.5 at the margin or against an equal rival.
+   Of ``none``: 1 - the largest fraction of the margin any fault of the bearing reached.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from bearingsim import __version__
 from bearingsim.errors import InputError
+from bearingsim.evidence import (FAULTS, MIN_EXCESS, PeakSet, SourceEvidence, exact_sources, explain,
+                                 fault_sources, significant_peaks)
 from bearingsim.geometry import BallBearing
 from bearingsim.kinematics import CharacteristicFrequencies, characteristic_frequencies
-from bearingsim.peaks import LabelledPeak, PeakReport, label_peaks
+from bearingsim.peaks import PeakReport, label_peaks
 from bearingsim.signal.envelope import EnvelopeSpectrum, default_min_bandwidth, envelope_spectrum
 from bearingsim.signal.kurtogram import KurtogramBand, fast_kurtogram
+from bearingsim.signal.prewhiten import ar_residual, cepstrum_prewhiten
 from bearingsim.signal.spectrum import _check_signal, amplitude_spectrum
 from bearingsim.signal.speed import SpeedEstimate, estimate_shaft_speed
 
-FAULTS = ("outer", "inner", "ball")
-#: The carrier family of each fault type, and the families whose lines it also explains.
+#: The routes, most discrete content removed first, with their display names.
+ROUTES = {"drs": "AR residual, kurtogram band", "cpw": "cepstrum pre-whitened", "raw": "raw signal"}
+#: Routes whose evidence decides before the raw route's (module docstring, step 4).
+CLEANED = ("drs", "cpw")
 CARRIER = {"outer": "bpfo", "inner": "bpfi", "ball": "bsf"}
-OWNS = {"outer": ("bpfo",), "inner": ("bpfi", "shaft"), "ball": ("bsf", "ftf")}
-MIN_HARMONICS_FULL_CREDIT = 3
+#: Sources a fault's lines include besides its own comb (module docstring, step 5).
+OWNS = {"outer": (), "inner": ("shaft",), "ball": ()}
 
 
 @dataclass(frozen=True)
 class FaultEvidence:
-    """The envelope-spectrum evidence for one fault type.
+    """The evidence for one fault type of the diagnosed bearing in one envelope spectrum.
 
     Attributes
     ----------
@@ -65,46 +67,52 @@ class FaultEvidence:
         Carrier family (``bpfo``, ``bpfi``, ``bsf``).
     kinematic_hz : float
         Kinematic carrier frequency [Hz].
+    route : str
+        The envelope spectrum (``drs``, ``cpw``, ``raw``).
     slip : float or None
-        Measured slip of the carrier lines [-].
+        Slip of the carrier comb [-].
     harmonics : tuple of int
-        Harmonics found, sharing that slip, that are not also shaft or line harmonics [-].
+        Carrier harmonics found at that slip (ball: in BSF units, 2 = 2xBSF) [-].
     n_sidebands : int
-        Sidebands found around those harmonics [-].
-    on_shaft_harmonics : tuple of int
-        Harmonics found that coincide with a shaft or line harmonic and were not counted [-].
-    top_hz, top_amplitude, top_prominence_db : float or None
-        Strongest of those harmonics: frequency [Hz], height [unit**2], height over floor [dB].
-    competitor_hz, competitor_amplitude : float or None
-        Strongest significant peak this fault does not explain [Hz], [unit**2].
-    competitor_labels : tuple of str
-        What that peak is labelled as.
-    dominance_db : float or None
-        20 log10(top / competitor) [dB].
-    detected, dominant : bool
-        See the module docstring.
-    strength, confidence : float
-        See the module docstring [-].
+        Sidebands found around them [-].
+    sideband_orders : tuple of int
+        Their orders (multiples of the modulation frequency; negative below the carrier) [-].
+    cage_harmonics : tuple of int
+        FTF harmonics (ball fault only) [-].
+    top_hz, top_prominence_db : float or None
+        Strongest carrier line [Hz] and its height over the floor [dB].
+    score, null_max, excess : float
+        Evidence of the comb, of its best surrogate, and the difference [log10 units].
+    present : bool
+        Excess at least the presence margin (:data:`bearingsim.evidence.MIN_EXCESS`).
+    dominant : bool
+        The fault the diagnosis names, in the route that decided.
+    confidence : float
+        Module docstring, step 5 [-].
     """
 
     fault: str
     family: str
     kinematic_hz: float
+    route: str
     slip: float | None
     harmonics: tuple
     n_sidebands: int
-    on_shaft_harmonics: tuple
+    sideband_orders: tuple
+    cage_harmonics: tuple
     top_hz: float | None
-    top_amplitude: float | None
     top_prominence_db: float | None
-    competitor_hz: float | None
-    competitor_amplitude: float | None
-    competitor_labels: tuple
-    dominance_db: float | None
-    detected: bool
+    score: float
+    null_max: float
+    excess: float
+    present: bool
     dominant: bool
-    strength: float
     confidence: float
+
+    @property
+    def detected(self) -> bool:
+        """Same as ``present``."""
+        return self.present
 
     def as_dict(self) -> dict:
         return {k: (list(v) if isinstance(v, tuple) else v) for k, v in self.__dict__.items()}
@@ -112,14 +120,37 @@ class FaultEvidence:
 
 @dataclass(frozen=True)
 class EnvelopeView:
-    """One squared envelope spectrum and what it shows."""
+    """One route's squared envelope spectrum and what it shows.
+
+    Attributes
+    ----------
+    name : str
+        ``drs``, ``cpw`` or ``raw``.
+    label : str
+        Display name.
+    envelope : EnvelopeSpectrum
+    peaks : PeakSet
+        Its significant peaks.
+    sources : dict
+        :class:`bearingsim.evidence.SourceEvidence` of every source, present ones first.
+    evidence : dict
+        :class:`FaultEvidence` per fault of the diagnosed bearing.
+    report : PeakReport
+        The labelled peaks (:func:`bearingsim.peaks.label_peaks`), for display.
+    """
 
     name: str
+    label: str
     envelope: EnvelopeSpectrum
-    report: PeakReport
+    peaks: PeakSet
+    sources: dict
     evidence: dict
-    answer: str
-    confidence: float
+    report: PeakReport
+
+    def present(self, bearing: str = "") -> list[SourceEvidence]:
+        """Fault sources present, strongest first (``bearing`` "" for the diagnosed one)."""
+        out = [v for v in self.sources.values() if v.present and v.source.fault and v.source.bearing == bearing]
+        return sorted(out, key=lambda v: -v.excess)
 
 
 @dataclass(frozen=True)
@@ -131,7 +162,9 @@ class Diagnosis:
     diagnosis : str
         ``outer``, ``inner``, ``ball`` or ``none``.
     confidence : float
-        In [0, 1] (module docstring, step 5).
+        In [0, 1) (module docstring, step 5).
+    route : str or None
+        The route that decided (None for ``none``).
     shaft_hz : float
         Shaft speed used [Hz].
     shaft_source : str
@@ -139,25 +172,28 @@ class Diagnosis:
     frequencies : CharacteristicFrequencies
         Kinematic frequencies at that speed [Hz].
     chosen : EnvelopeView
-        The envelope spectrum the answer comes from.
+        The view the answer comes from (for ``none``: the one closest to showing a fault).
     views : tuple of EnvelopeView
-        Both envelope spectra analysed.
+        All three routes.
     kurtogram_best : KurtogramBand
-        The kurtogram's band.
+        The band of the ``drs`` route.
     speed_check : SpeedEstimate or None
         Speed read from the raw spectrum.
     reasons : list of str
         The evidence in words.
     warnings : list of str
-        Things to check (speed mismatch, short record, ...).
+        Things to check.
     inputs : dict
         Every input, for the record.
     frequency_scale_confirmed : bool
         The shaft line was found at the speed used: fs and speed are consistent.
+    other_bearings : dict
+        Per other bearing, its fault sources present in any route ({name: [(fault, route, excess)]}).
     """
 
     diagnosis: str
     confidence: float
+    route: str | None
     shaft_hz: float
     shaft_source: str
     frequencies: CharacteristicFrequencies
@@ -169,6 +205,7 @@ class Diagnosis:
     warnings: list
     inputs: dict = field(default_factory=dict)
     frequency_scale_confirmed: bool = False
+    other_bearings: dict = field(default_factory=dict)
 
     @property
     def evidence(self) -> dict:
@@ -180,6 +217,10 @@ class Diagnosis:
         """Labelled peaks of the chosen envelope spectrum."""
         return self.chosen.report
 
+    def top_lines(self, n: int = 3) -> list[str]:
+        """The n strongest lines of the chosen spectrum as 'freq Hz (labels)'."""
+        return [f"{p.peak.freq:.2f} Hz ({'/'.join(p.names()) or 'unexplained'})" for p in self.report.top(n)]
+
     def as_dict(self) -> dict:
         """Plain data for JSON (``diagnosis``, ``confidence``, ``shaft_hz``, ``peaks``, ...)."""
         rep = self.report.as_dict()
@@ -187,6 +228,7 @@ class Diagnosis:
         return {
             "diagnosis": self.diagnosis,
             "confidence": self.confidence,
+            "route": self.route,
             "shaft_hz": self.shaft_hz,
             "rpm": self.shaft_hz * 60.0,
             "shaft_source": self.shaft_source,
@@ -198,9 +240,14 @@ class Diagnosis:
                                "f_hi_hz": self.kurtogram_best.f_hi, "kurtosis": self.kurtogram_best.kurtosis},
             "top_line": ({"freq_hz": top[0].peak.freq, "labels": top[0].names()} if top else None),
             "evidence": {k: v.as_dict() for k, v in self.evidence.items()},
-            "views": {v.name: {"diagnosis": v.answer, "confidence": v.confidence,
-                               "band_hz": list(v.envelope.band) if v.envelope.band else None}
+            "views": {v.name: {"label": v.label,
+                               "band_hz": list(v.envelope.band) if v.envelope.band else None,
+                               "present": [{"source": s.source.name, "excess": s.excess,
+                                            "harmonics": s.n_harmonics, "sidebands": s.n_sidebands}
+                                           for s in v.sources.values() if s.present],
+                               "evidence": {k: e.as_dict() for k, e in v.evidence.items()}}
                       for v in self.views},
+            "other_bearings": self.other_bearings,
             "speed_check": (None if self.speed_check is None else
                             {"shaft_hz": self.speed_check.shaft_hz, "harmonics": list(self.speed_check.harmonics)}),
             "reasons": self.reasons,
@@ -215,128 +262,60 @@ class Diagnosis:
         }
 
 
-def _line_present(raw, line_hz: float, min_height_db: float = 6.0) -> bool:
-    """True when the raw spectrum has a line within 0.5 % of the mains frequency standing
-    ``min_height_db`` above the local floor (the criterion of the shaft-speed check)."""
-    from bearingsim.signal.floor import noise_floor
-
-    m = np.abs(raw.freq - line_hz) <= 0.005 * line_hz + raw.resolution
-    if not m.any():
-        return False
-    idx = np.nonzero(m)[0]
-    lo, hi = max(0, idx[0] - 60), min(raw.freq.size, idx[-1] + 61)
-    a = raw.amplitude[lo:hi]
-    fl = noise_floor(a, 51)
-    sel = idx - lo
-    tiny = np.finfo(float).tiny
-    return bool(np.max(20 * np.log10(np.maximum(a[sel], tiny) / np.maximum(fl[sel], tiny))) >= min_height_db)
+def _rival_excess(view_sources: dict, fault: str, name: str) -> float:
+    """Excess of the strongest present source that fault ``name`` does not explain."""
+    own = {name} | set(OWNS[fault])
+    return max((v.excess for n, v in view_sources.items()
+                if v.present and n not in own), default=0.0)
 
 
-def _soft(db: float) -> float:
-    """1 - 10^(-db/20) for db > 0, else 0: how far an amplitude ratio is above 1, in [0, 1)."""
-    return 0.0 if db <= 0 else 1.0 - 10.0 ** (-db / 20.0)
+def fault_confidence(excess: float, rival: float) -> float:
+    """E / (E + max(E_min, C)) (module docstring, step 5) [-]."""
+    if excess <= 0:
+        return 0.0
+    return float(excess / (excess + max(MIN_EXCESS, rival)))
 
 
-def _on_exact_harmonic(f: float, f0: float | None, df: float) -> bool:
-    """True when f is within two bins of a harmonic of f0 [Hz]."""
-    if f0 is None or f0 <= 0:
-        return False
-    k = round(f / f0)
-    return k >= 1 and abs(f - k * f0) <= 2 * df
-
-
-def fault_evidence(report: PeakReport, fault: str, *, min_dominance_db: float = 6.0,
-                   shaft_hz: float | None = None, line_hz: float | None = None,
-                   df: float = 0.0) -> FaultEvidence:
-    """The evidence for one fault type in a labelled envelope spectrum (module docstring, 3-5).
-
-    A carrier harmonic that also sits within two bins of a harmonic of ``shaft_hz`` (the shaft
-    speed measured from the spectrum) or of ``line_hz`` is not counted: shaft and line harmonics
-    are in most machines' envelopes, so a bearing line on one of them cannot be told from it.
-    Pass None for a source the spectrum does not show (no shaft line, no mains line): then
-    nothing is excluded on its account.
-    """
-    fam = CARRIER[fault]
-    summ = report.families[fam]
-    # (harmonic number, peak); for the ball in BSF units: odd from BSF, even from 2xBSF
-    found = list(zip(summ.harmonics, summ.lines))
-    sidebands = list(summ.sidebands)
-    slip = summ.slip
-    if fault == "ball":
-        two = report.families["2xbsf"]
-        found = sorted(found + [(2 * k, p) for k, p in zip(two.harmonics, two.lines)], key=lambda t: t[0])
-        sidebands += [p for p in two.sidebands if p not in sidebands]
-        slip = two.slip if two.slip is not None else summ.slip
-    keep = [(k, p) for k, p in found
-            if not (_on_exact_harmonic(p.peak.freq, shaft_hz, df)
-                    or _on_exact_harmonic(p.peak.freq, line_hz, df))]
-    harmonics = tuple(k for k, _ in keep)
-    lines = [p for _, p in keep]
-    on_shaft = tuple(k for k, _ in found if k not in harmonics)
-    claimed: set[int] = {id(p) for _, p in found} | {id(p) for p in sidebands}
-    for owned in OWNS[fault][1:]:
-        s = report.families[owned]
-        claimed |= {id(p) for p in s.lines}
-    n_h = len(harmonics)
-    n_sb = len(sidebands)
-    detected = n_h >= 2 or (n_h >= 1 and n_sb >= 2)
-    top: LabelledPeak | None = max(lines, key=lambda p: p.peak.amplitude) if lines else None
-    others = [p for p in report.peaks if id(p) not in claimed]
-    comp = max(others, key=lambda p: p.peak.amplitude) if others else None
-    if top is not None:
-        margin = top.peak.prominence_db - report.threshold_db
-        strength = min(1.0, n_h / MIN_HARMONICS_FULL_CREDIT) * _soft(margin)
-        dom = (20 * math.log10(top.peak.amplitude / comp.peak.amplitude)) if comp is not None else 60.0
-    else:
-        strength, dom = 0.0, None
-    dominant = dom is not None and dom >= min_dominance_db
-    confidence = strength * _soft(dom) if (detected and dom is not None) else 0.0
+def _fault_evidence(name: str, sources: dict, peaks: PeakSet, cf: CharacteristicFrequencies,
+                    decided: bool) -> FaultEvidence:
+    ev = sources[name]
+    fault = ev.source.fault
+    main = ev.matches[0]
+    cage = ev.matches[1].harmonics if len(ev.matches) > 1 else ()
+    top = max(main.lines, key=lambda i: peaks.evidence[i]) if main.lines else None
+    conf = fault_confidence(ev.excess, _rival_excess(sources, fault, name)) if ev.present else 0.0
     return FaultEvidence(
-        fault=fault, family=fam, kinematic_hz=summ.kinematic_hz, slip=slip, harmonics=harmonics,
-        n_sidebands=n_sb, on_shaft_harmonics=on_shaft,
-        top_hz=top.peak.freq if top else None, top_amplitude=top.peak.amplitude if top else None,
-        top_prominence_db=top.peak.prominence_db if top else None,
-        competitor_hz=comp.peak.freq if comp else None,
-        competitor_amplitude=comp.peak.amplitude if comp else None,
-        competitor_labels=tuple(comp.names()) if comp else (),
-        dominance_db=dom, detected=detected, dominant=dominant, strength=strength,
-        confidence=confidence)
+        fault=fault, family=CARRIER[fault], kinematic_hz=float(ev.source.combs[0].f0), route="",
+        slip=main.slip if main.lines else None, harmonics=main.harmonics, n_sidebands=len(main.sidebands),
+        sideband_orders=tuple(j for _, _, j in main.sidebands), cage_harmonics=cage,
+        top_hz=float(peaks.freq[top]) if top is not None else None,
+        top_prominence_db=float(peaks.prominence_db[top]) if top is not None else None,
+        score=ev.score, null_max=ev.null_max, excess=ev.excess, present=ev.present,
+        dominant=decided, confidence=conf)
 
 
-def _decide(evidence: dict) -> tuple[str, float]:
-    ok = [e for e in evidence.values() if e.detected and e.dominant]
-    if ok:
-        best = max(ok, key=lambda e: e.confidence)
-        return best.fault, best.confidence
-    return "none", 1.0 - max((e.strength for e in evidence.values()), default=0.0)
-
-
-def _describe(ev: FaultEvidence, threshold_db: float) -> str:
+def _describe(ev: FaultEvidence) -> str:
     if not ev.harmonics:
-        txt = f"{ev.fault}: no {ev.family.upper()} harmonic above the {threshold_db:.1f} dB threshold"
-        if ev.on_shaft_harmonics:
-            txt += (" apart from harmonic(s) " + ",".join(map(str, ev.on_shaft_harmonics))
-                    + " on shaft/line harmonics")
-        return txt
-    hs = ",".join(str(k) for k in ev.harmonics)
-    off = (" (" + ",".join(map(str, ev.on_shaft_harmonics)) + " on shaft/line harmonics, not counted)"
-           if ev.on_shaft_harmonics else "")
-    txt = (f"{ev.fault}: {ev.family.upper()} harmonics {hs}{off} at slip {ev.slip:+.2%}, {ev.n_sidebands} "
-           f"sidebands; strongest {ev.top_hz:.2f} Hz, {ev.top_prominence_db:.1f} dB over floor")
-    if ev.dominance_db is not None and ev.competitor_hz is not None:
-        lab = "/".join(ev.competitor_labels) or "unexplained"
-        txt += f", {ev.dominance_db:+.1f} dB vs the strongest other line ({ev.competitor_hz:.2f} Hz, {lab})"
-    if not ev.detected:
-        txt += " - too few harmonics"
-    elif not ev.dominant:
-        txt += " - not dominant"
+        return f"{ev.fault}: no {ev.family.upper()} comb"
+    hs = ",".join(map(str, ev.harmonics))
+    txt = (f"{ev.fault}: {ev.family.upper()} harmonics {hs} at slip {ev.slip:+.2%}, {ev.n_sidebands} sidebands"
+           + (f", FTF harmonics {','.join(map(str, ev.cage_harmonics))}" if ev.cage_harmonics else "")
+           + f"; evidence {ev.score:.1f} vs {ev.null_max:.1f} for the best surrogate comb "
+           + ("(present)" if ev.present else f"(needs {MIN_EXCESS:g} more)"))
     return txt
+
+
+def check_live_signal(x: np.ndarray) -> None:
+    """A record that does not vary, or only by rounding, is a dead sensor, not a healthy bearing."""
+    span = float(np.ptp(x))
+    if not np.isfinite(span) or span <= 8 * np.finfo(float).eps * max(1.0, float(np.max(np.abs(x)))):
+        raise InputError("signal", "constant", "a varying signal (a constant record means a dead sensor "
+                                               "or a disconnected channel)")
 
 
 def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = None,
              shaft_source: str = "given", nominal_hz: float | None = None, line_hz: float = 50.0,
-             tolerance: float = 0.02, false_alarm: float = 0.01, min_dominance_db: float = 6.0,
-             n_harmonics: int = 10) -> Diagnosis:
+             tolerance: float = 0.02, other_bearings=None) -> Diagnosis:
     """Diagnose a bearing signal from its squared envelope spectra (see the module docstring).
 
     Parameters
@@ -357,25 +336,28 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
     line_hz : float
         Line frequency [Hz] (50 or 60).
     tolerance : float
-        Relative slip tolerance [-].
-    false_alarm : float
-        Probability of a false peak in the analysed range [-].
-    min_dominance_db : float
-        Dominance a fault needs [dB].
-    n_harmonics : int
-        Harmonics labelled per family [-].
+        Largest slip of a fault comb [-] (2 %: Randall & Antoni 2011, Sect. 2.1, report 1-2 %).
+    other_bearings : dict, optional
+        Other bearings on the same shaft, {name: BallBearing}: their fault lines are explained
+        and reported as theirs instead of counting for or against the diagnosed one.
 
     Returns
     -------
     Diagnosis
     """
     x = _check_signal(x, fs)
+    check_live_signal(x)
     if not isinstance(bearing, BallBearing):
         raise InputError("bearing", bearing, "a BallBearing (see bearingsim.catalog.get_bearing)")
+    if not (isinstance(tolerance, (int, float)) and 0 < tolerance < 0.2):
+        raise InputError("tolerance", tolerance, "a relative slip tolerance 0 < t < 0.2 (e.g. 0.02)")
+    others = dict(other_bearings or {})
+    for name, b in others.items():
+        if not isinstance(b, BallBearing):
+            raise InputError("other-bearing", name, "a catalog bearing")
     warnings: list[str] = []
     raw = amplitude_spectrum(x, fs)
-    speed = None
-    scale_confirmed = False
+    speed, scale_confirmed = None, False
     if shaft_hz is None:
         speed = estimate_shaft_speed(spectrum=raw, nominal_hz=nominal_hz, line_hz=line_hz)
         scale_confirmed = 1 in speed.harmonics
@@ -399,43 +381,82 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
             warnings.append(f"no shaft line at {shaft_hz:.3f} Hz in the spectrum (shaft harmonics found: {found}): "
                             "the frequency scale is not confirmed - check fs and the speed")
     cf = characteristic_frequencies(bearing, shaft_hz)
-    # the shaft harmonics actually in the spectrum, for telling bearing lines from them
-    # Shaft and line harmonics can only explain a bearing line away if the spectrum shows the
-    # shaft line (the speed check found harmonic 1) or the mains line itself.
-    shaft_measured = speed.shaft_hz if (speed is not None and 1 in speed.harmonics) else None
-    line_seen = line_hz if _line_present(raw, line_hz) else None
     top_fault = max(cf.bpfi_hz, cf.two_bsf_hz)
-    f_range = (0.4 * cf.ftf_hz, min(fs / 2, 5.5 * top_fault))
+    # Fault combs up to 5.5 x the highest fault frequency (Smith & Randall look at the first
+    # few harmonics; higher ones are smeared by slip); peaks a little beyond, so that the last
+    # harmonic's neighbourhood is known.
+    f_max = min(fs / 2, 5.5 * top_fault)
+    f_range = (0.4 * cf.ftf_hz, min(fs / 2, 1.25 * f_max))
     if x.size / fs < 20.0 / cf.ftf_hz:
         warnings.append(f"record of {x.size / fs:.2f} s holds fewer than 20 cage revolutions: "
                         "lines are poorly resolved")
-    min_bw = default_min_bandwidth(top_fault, fs)
-    kg = fast_kurtogram(x, fs, min_bandwidth=min_bw)
+    # Shaft and mains harmonics in an envelope are evidence of their own (unbalance, looseness,
+    # electrical modulation) and compete for the lines, at the speed used for the fault combs.
+    sources = fault_sources(cf) + exact_sources(shaft_hz, line_hz)
+    for name, b in others.items():
+        sources += fault_sources(characteristic_frequencies(b, shaft_hz), name)
+
+    residual, ar_order = ar_residual(x)
+    kg = fast_kurtogram(residual, fs, min_bandwidth=default_min_bandwidth(top_fault, fs))
+    spectra = {"drs": envelope_spectrum(residual, fs, (kg.best.f_lo, kg.best.f_hi)),
+               "cpw": envelope_spectrum(cepstrum_prewhiten(x), fs),
+               "raw": envelope_spectrum(x, fs)}
+    spectra["drs"] = EnvelopeSpectrum(spectra["drs"].spectrum, spectra["drs"].band, kg)
+    found = {}
+    for name, env in spectra.items():
+        peaks = significant_peaks(env.spectrum, f_range)
+        found[name] = (env, peaks, explain(peaks, sources, f_max, tolerance=tolerance))
+
+    def best_in(routes):
+        cands = [(ev.excess, route, ev.source.name) for route in routes
+                 for ev in found[route][2].values() if ev.present and ev.source.fault and not ev.source.bearing]
+        return max(cands) if cands else None
+
+    decided = best_in(CLEANED) or best_in(("raw",))
     views = []
-    for name, band in (("full band", None), ("kurtogram band", (kg.best.f_lo, kg.best.f_hi))):
-        if band is not None and band[0] <= 0 and band[1] >= fs / 2:
-            continue  # the kurtogram chose the whole band: same as the first view
-        env = envelope_spectrum(x, fs, band)
-        env = EnvelopeSpectrum(env.spectrum, env.band, kg if band is not None else None)
+    for name, (env, peaks, srcs) in found.items():
+        ev = {}
+        for fault in FAULTS:
+            e = _fault_evidence(fault, srcs, peaks, cf, decided is not None and decided[1:] == (name, fault))
+            ev[fault] = FaultEvidence(**{**e.__dict__, "route": name})
         rep = label_peaks(env.spectrum, cf, f_range=f_range, tolerance=tolerance, line_hz=line_hz,
-                          false_alarm=false_alarm, n_harmonics=n_harmonics, humps=False)
-        ev = {f: fault_evidence(rep, f, min_dominance_db=min_dominance_db, shaft_hz=shaft_measured, line_hz=line_seen,
-                                df=env.spectrum.resolution) for f in FAULTS}
-        ans, conf = _decide(ev)
-        views.append(EnvelopeView(name, env, rep, ev, ans, conf))
-    # A fault found in either spectrum is reported (the more confident one if both find one);
-    # with no fault in either, the view with the most partial evidence (lowest confidence).
-    faulty = [v for v in views if v.answer != "none"]
-    chosen = max(faulty, key=lambda v: v.confidence) if faulty else min(views, key=lambda v: v.confidence)
-    for v in faulty:
-        if v.answer != chosen.answer:
-            warnings.append(f"the {v.name} envelope points to {v.answer} (confidence {v.confidence:.2f})")
-    reasons = [f"envelope of the {chosen.name}" + (f" {chosen.envelope.band[0]:.0f}-{chosen.envelope.band[1]:.0f} Hz"
-                                                   if chosen.envelope.band else "")
-               + f"; peaks above {chosen.report.threshold_db:.1f} dB over the local floor"]
-    reasons += [_describe(chosen.evidence[f], chosen.report.threshold_db) for f in FAULTS]
+                          threshold_db=peaks.threshold_db, humps=False)
+        views.append(EnvelopeView(name, ROUTES[name], env, peaks, srcs, ev, rep))
+    by_name = {v.name: v for v in views}
+    if decided is not None:
+        chosen = by_name[decided[1]]
+        answer = decided[2]
+        confidence = chosen.evidence[answer].confidence
+        route = decided[1]
+    else:
+        # the route where some fault came closest to the margin
+        closeness = {v.name: max(max(0.0, e.excess) / MIN_EXCESS for e in v.evidence.values()) for v in views}
+        chosen = by_name[max(closeness, key=closeness.get)]
+        answer, route = "none", None
+        confidence = float(1.0 - min(1.0, closeness[chosen.name]))
+    reasons = [f"decided by the {ROUTES[route]} envelope" + (
+        f" ({chosen.envelope.band[0]:.0f}-{chosen.envelope.band[1]:.0f} Hz, AR order {ar_order})"
+        if route == "drs" else "") if route else
+        "no route shows a fault comb beating its surrogates by the margin"]
+    reasons += [_describe(chosen.evidence[f]) for f in FAULTS]
+    for v in views:
+        if v.name == chosen.name:
+            continue
+        for s in v.present():
+            if s.source.fault != answer:
+                reasons.append(f"the {v.label} envelope also shows {s.source.fault} (excess {s.excess:.1f})")
+    others_present: dict = {}
+    for v in views:
+        for name in others:
+            for s in v.present(name):
+                others_present.setdefault(name, []).append({"fault": s.source.fault, "route": v.name,
+                                                            "excess": s.excess})
+    for name, lst in others_present.items():
+        best = max(lst, key=lambda d: d["excess"])
+        reasons.append(f"other bearing {name}: {best['fault']} lines present ({ROUTES[best['route']]}, "
+                       f"excess {best['excess']:.1f}), explained as that bearing's")
     inputs = {"fs": float(fs), "n_samples": int(x.size), "bearing": bearing.name, "shaft_hz": float(shaft_hz),
-              "line_hz": line_hz, "tolerance": tolerance, "false_alarm": false_alarm,
-              "min_dominance_db": min_dominance_db}
-    return Diagnosis(chosen.answer, float(chosen.confidence), float(shaft_hz), shaft_source, cf, chosen,
-                     tuple(views), kg.best, speed, reasons, warnings, inputs, bool(scale_confirmed))
+              "line_hz": line_hz, "tolerance": tolerance, "min_excess": MIN_EXCESS,
+              "other_bearings": {n: b.name for n, b in others.items()}, "ar_order": ar_order}
+    return Diagnosis(answer, float(confidence), route, float(shaft_hz), shaft_source, cf, chosen, tuple(views),
+                     kg.best, speed, reasons, warnings, inputs, bool(scale_confirmed), others_present)

@@ -391,11 +391,26 @@ def find_humps(spectrum: Spectrum, *, f_range=None, min_rise_db: float = 6.0,
     return out
 
 
-def _candidates(cf: CharacteristicFrequencies, f_max: float, line_hz: float, n_harmonics: int,
-                n_shaft: int, n_ftf: int, n_line: int, n_sidebands: int):
-    """Every (family, k, j, modulator, expected_hz, carrier_hz, mod_hz) up to f_max."""
+def max_sideband_order(carrier_hz: float, modulator_hz: float, tolerance: float, df: float = 0.0) -> int:
+    """Largest sideband order j whose offset j f_mod stays clear of the neighbouring harmonic of
+    the carrier: j f_mod <= f (1 - 2 tolerance) - 3 df (a Hann line is 4 bins wide); at least 1.
+    Beyond, or when f / f_mod is near a whole number, a sideband of one harmonic cannot be told
+    from the next harmonic."""
+    return max(1, int((carrier_hz * (1.0 - 2.0 * tolerance) - 3.0 * df) // modulator_hz))
+
+
+def _candidates(cf: CharacteristicFrequencies, f_max: float, line_hz: float, n_harmonics: int | None,
+                n_shaft: int, n_ftf: int, n_line: int, n_sidebands: int | None, tolerance: float = 0.02,
+                df: float = 0.0):
+    """Every (family, k, j, modulator, expected_hz, carrier_hz, mod_hz) up to f_max.
+
+    ``n_harmonics`` None: every harmonic up to f_max. ``n_sidebands`` None: every order up to
+    :func:`max_sideband_order`.
+    """
     base = cf.as_dict()
     out = []
+    if n_harmonics is None:
+        n_harmonics = max(1, int(f_max * 1.05 // min(base["bpfo"], base["bpfi"], base["2xbsf"], base["bsf"])) + 1)
 
     def harm(fam, f0, n):
         for k in range(1, n + 1):
@@ -415,11 +430,12 @@ def _candidates(cf: CharacteristicFrequencies, f_max: float, line_hz: float, n_h
         out.append(("bsf", k, 0, None, k * base["bsf"], k * base["bsf"], 0.0))
     for fam, mod in SIDEBANDS.items():
         fm = base[mod]
+        n_sb = max_sideband_order(base[fam], fm, tolerance, df) if n_sidebands is None else n_sidebands
         for k in range(1, n_harmonics + 1):
             fc = k * base[fam]
             if fc > f_max * 1.05:
                 break
-            for j in range(1, n_sidebands + 1):
+            for j in range(1, n_sb + 1):
                 for sgn in (-1, 1):
                     fe = fc + sgn * j * fm
                     if 0 < fe <= f_max * 1.05:
@@ -429,8 +445,8 @@ def _candidates(cf: CharacteristicFrequencies, f_max: float, line_hz: float, n_h
 
 def label_peaks(spectrum: Spectrum, frequencies: CharacteristicFrequencies, *, f_range=None,
                 tolerance: float = 0.02, line_hz: float = 50.0, line_tolerance: float = 0.005,
-                n_harmonics: int = 10, n_shaft: int = 10, n_ftf: int = 3, n_line: int = 6,
-                n_sidebands: int = 2, threshold_db: float | None = None, false_alarm: float = 0.01,
+                n_harmonics: int | None = None, n_shaft: int = 10, n_ftf: int = 3, n_line: int = 6,
+                n_sidebands: int | None = None, threshold_db: float | None = None, false_alarm: float = 0.01,
                 floor_bins: int = DEFAULT_FLOOR_BINS, humps: bool = True) -> PeakReport:
     """Find the significant peaks of a spectrum and label each with every family it matches.
 
@@ -457,11 +473,14 @@ def label_peaks(spectrum: Spectrum, frequencies: CharacteristicFrequencies, *, f
     line_tolerance : float
         Relative tolerance of line-frequency harmonics [-].
     n_harmonics, n_shaft, n_ftf, n_line : int
-        Harmonics considered for the bearing families, the shaft, the cage, the line [-]. FTF
-        stops at 3: harmonic Z of the FTF is BPFO itself. BSF takes the odd harmonics up to
-        2 n_harmonics - 1, 2xBSF n_harmonics harmonics (BSF x 2, 4, ...).
+        Harmonics considered for the bearing families (default None: every harmonic the range
+        holds), the shaft, the cage, the line [-]. FTF stops at 3: harmonic Z of the FTF is
+        BPFO itself. BSF takes the odd harmonics up to 2 n_harmonics - 1, 2xBSF n_harmonics
+        harmonics (BSF x 2, 4, ...).
     n_sidebands : int
-        Sidebands on each side of each carrier [-].
+        Sidebands on each side of each carrier [-]; default None: every order up to
+        :func:`max_sideband_order` (e.g. 5 orders of fr around the 6205's BPFI harmonics). A
+        sideband is labelled only when its carrier is among the peaks.
     threshold_db, false_alarm, floor_bins
         Passed to :func:`find_peaks`.
     humps : bool
@@ -480,7 +499,8 @@ def label_peaks(spectrum: Spectrum, frequencies: CharacteristicFrequencies, *, f
     peaks, thr = find_peaks(spectrum, f_range=f_range, threshold_db=threshold_db,
                             false_alarm=false_alarm, floor_bins=floor_bins)
     df = spectrum.resolution
-    cands = _candidates(frequencies, f_range[1], line_hz, n_harmonics, n_shaft, n_ftf, n_line, n_sidebands)
+    cands = _candidates(frequencies, f_range[1], line_hz, n_harmonics, n_shaft, n_ftf, n_line, n_sidebands,
+                        tolerance, spectrum.resolution)
     labelled = []
     for p in peaks:
         labels = []
@@ -491,6 +511,11 @@ def label_peaks(spectrum: Spectrum, frequencies: CharacteristicFrequencies, *, f
         # carriers before sidebands, then the closest match first
         labels.sort(key=lambda lab: (lab.sideband != 0, abs(lab.deviation)))
         labelled.append(LabelledPeak(p, tuple(labels)))
+    # A sideband label needs its carrier among the peaks: without it the line is not a sideband.
+    carriers = {(lab.family, lab.harmonic) for lp in labelled for lab in lp.labels if lab.sideband == 0}
+    labelled = [LabelledPeak(lp.peak, tuple(lab for lab in lp.labels
+                                            if lab.sideband == 0 or (lab.family, lab.harmonic) in carriers))
+                for lp in labelled]
     fams = {fam: family_summary(labelled, fam, frequencies.as_dict()[fam] if fam != "line" else line_hz, df)
             for fam in ("shaft", "line") + BEARING_FAMILIES}
     hp = tuple(find_humps(spectrum, f_range=f_range, floor_bins=floor_bins)) if humps else ()
