@@ -36,7 +36,7 @@ import numpy as np
 from bearingsim import __version__
 from bearingsim.errors import InputError
 from bearingsim.evidence import (FAULTS, MIN_EXCESS, PeakSet, SourceEvidence, exact_sources, explain,
-                                 fault_sources, significant_peaks)
+                                 fault_sources, line_labels, significant_peaks)
 from bearingsim.geometry import BallBearing
 from bearingsim.kinematics import CharacteristicFrequencies, characteristic_frequencies
 from bearingsim.peaks import PeakReport, label_peaks
@@ -147,6 +147,14 @@ class EnvelopeView:
     evidence: dict
     report: PeakReport
 
+    def top_lines(self, n: int = 6) -> list[tuple]:
+        """The n strongest significant lines (by evidence) as (freq [Hz], amplitude, height over
+        floor [dB], label): the label of the source that explains it, "" if none does."""
+        labels = line_labels(self.sources)
+        order = np.argsort(-self.peaks.evidence)[:n]
+        return [(float(self.peaks.freq[i]), float(self.peaks.amplitude[i]), float(self.peaks.prominence_db[i]),
+                 labels.get(int(i), "")) for i in order]
+
     def present(self, bearing: str = "") -> list[SourceEvidence]:
         """Fault sources present, strongest first (``bearing`` "" for the diagnosed one)."""
         out = [v for v in self.sources.values() if v.present and v.source.fault and v.source.bearing == bearing]
@@ -218,8 +226,8 @@ class Diagnosis:
         return self.chosen.report
 
     def top_lines(self, n: int = 3) -> list[str]:
-        """The n strongest lines of the chosen spectrum as 'freq Hz (labels)'."""
-        return [f"{p.peak.freq:.2f} Hz ({'/'.join(p.names()) or 'unexplained'})" for p in self.report.top(n)]
+        """The n strongest lines of the chosen spectrum as 'freq Hz (explanation)'."""
+        return [f"{f:.2f} Hz ({lab or 'unexplained'})" for f, _, _, lab in self.chosen.top_lines(n)]
 
     def as_dict(self) -> dict:
         """Plain data for JSON (``diagnosis``, ``confidence``, ``shaft_hz``, ``peaks``, ...)."""
@@ -239,6 +247,8 @@ class Diagnosis:
             "kurtogram_best": {"level": self.kurtogram_best.level, "f_lo_hz": self.kurtogram_best.f_lo,
                                "f_hi_hz": self.kurtogram_best.f_hi, "kurtosis": self.kurtogram_best.kurtosis},
             "top_line": ({"freq_hz": top[0].peak.freq, "labels": top[0].names()} if top else None),
+            "top_lines": [{"freq_hz": f, "amplitude": a, "over_floor_db": db, "explained_as": lab}
+                          for f, a, db, lab in self.chosen.top_lines(10)],
             "evidence": {k: v.as_dict() for k, v in self.evidence.items()},
             "views": {v.name: {"label": v.label,
                                "band_hz": list(v.envelope.band) if v.envelope.band else None,

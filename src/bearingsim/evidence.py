@@ -336,3 +336,22 @@ def explain(peaks: PeakSet, sources, f_max: float, *, tolerance: float = 0.02) -
             free[ev.peak_indices] = False
     present = [n for n in out if out[n].present]
     return {n: out[n] for n in present + [n for n in out if n not in present]}
+
+
+def line_labels(sources: dict) -> dict:
+    """{peak index: label} for the lines claimed by the present sources, e.g. ``3xBPFO``,
+    ``BPFI+2fr``, ``4xfr``, ``skf-6205-2rs-jem:BPFO`` (another bearing's)."""
+    out = {}
+    for ev in sources.values():
+        if not ev.present:
+            continue
+        pre = f"{ev.source.bearing}:" if ev.source.bearing else ""
+        for comb, m in zip(ev.source.combs, ev.matches):
+            for k, i in zip(m.harmonics, m.lines):
+                out.setdefault(i, pre + (comb.label if k == 1 else f"{k}x{comb.label}"))
+            mod = "fr" if comb.label in ("BPFO", "BPFI") else "FTF"
+            for i, k, j in m.sidebands:
+                base = comb.label if k == 1 else f"{k}x{comb.label}"
+                out.setdefault(i, f"{pre}{base}{j:+d}{mod}")
+    return out
+

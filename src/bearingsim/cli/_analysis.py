@@ -197,56 +197,132 @@ def spectrum(
         typer.echo(f"\nplot written to {plot}")
 
 
-def diagnose(
-    file: str = typer.Argument(..., help="Signal file (.mat, .csv, .wav, .npz, .nc)."),
-    bearing: str = typer.Option(..., "--bearing", "-b", help=BEARING_HELP),
-    fs: str = typer.Option(None, "--fs", help=FS_HELP),
-    rpm: str = typer.Option(None, "--rpm", help=RPM_HELP),
-    channel: str = typer.Option(None, "--channel", help=CHANNEL_HELP),
-    line: str = typer.Option("50", "--line", help=LINE_HELP),
-    tolerance: str = typer.Option("0.02", "--tolerance", help=TOL_HELP),
-    json_out: bool = typer.Option(False, "--json", help=JSON_HELP),
-    plot: str = typer.Option(None, "--plot", help=PLOT_HELP),
-) -> None:
-    """Outer race / inner race / ball / none, from the squared envelope spectrum, with the evidence."""
+def _diagnose_one(path: str, entry, others: dict, fs, rpm, channel, line_hz: float, tol: float):
+    """(signal, Diagnosis) of one file."""
     from bearingsim.diagnose import diagnose as run
 
-    entry = bearing_entry(bearing)
-    line_hz = _line(line)
-    tol = parse_tolerance(tolerance)
-    sig = _read(file, fs, channel)
+    sig = _read(path, fs, channel)
     if rpm is not None:
         fr, src = speed_hz(rpm), "given"
     elif sig.shaft_hz is not None:
         fr, src = sig.shaft_hz, "file"
     else:
         fr, src = None, "estimated"
-    d = run(sig.samples, sig.fs, entry.bearing, shaft_hz=fr, shaft_source=src, line_hz=line_hz, tolerance=tol)
+    d = run(sig.samples, sig.fs, entry.bearing, shaft_hz=fr, shaft_source=src, line_hz=line_hz, tolerance=tol,
+            other_bearings=others)
+    return sig, d
+
+
+def _record_stats(x) -> dict:
+    """rms, kurtosis and crest factor of a record (for trending)."""
+    import numpy as np
+    import scipy.stats
+
+    x = np.asarray(x, dtype=float) - np.mean(x)
+    rms = float(np.sqrt(np.mean(x * x)))
+    return {"rms": rms, "kurtosis": float(scipy.stats.kurtosis(x, fisher=False)),
+            "crest_factor": float(np.max(np.abs(x)) / rms) if rms > 0 else float("nan")}
+
+
+def _fault_lines(d, n: int = 3) -> list[str]:
+    """The decided fault's strongest carrier lines, else the strongest lines."""
+    if d.diagnosis != "none":
+        ev = d.evidence[d.diagnosis]
+        from bearingsim.peaks import harmonic_name
+
+        return [harmonic_name(ev.family, k) for k in ev.harmonics[:n]]
+    return d.top_lines(n)
+
+
+def _channel_note(sig) -> str:
+    """Which channel was read, and that it was the default."""
+    if sig.metadata.get("column_default") or sig.metadata.get("variable_default"):
+        return f"channel {sig.channel} (the default; choose another with --channel)"
+    return f"channel {sig.channel}"
+
+
+def diagnose(
+    files: list[str] = typer.Argument(..., help="Signal file(s) (.mat, .csv, .wav, .npz, .nc); several give a table."),
+    bearing: str = typer.Option(..., "--bearing", "-b", help=BEARING_HELP),
+    other_bearing: list[str] = typer.Option(None, "--other-bearing", help="Another bearing on the same shaft "
+                                            "(repeatable), e.g. the drive-end 6205 in fan-end records: its lines "
+                                            "are reported as its own. Default: none."),
+    fs: str = typer.Option(None, "--fs", help=FS_HELP),
+    rpm: str = typer.Option(None, "--rpm", help=RPM_HELP),
+    channel: str = typer.Option(None, "--channel", help=CHANNEL_HELP),
+    line: str = typer.Option("50", "--line", help=LINE_HELP),
+    tolerance: str = typer.Option("0.02", "--tolerance", help=TOL_HELP),
+    json_out: bool = typer.Option(False, "--json", help=JSON_HELP + " One file: an object; several: a list."),
+    plot: str = typer.Option(None, "--plot", help=PLOT_HELP + " (one file only)"),
+) -> None:
+    """Outer race / inner race / ball / none, from three squared envelope spectra, with the evidence."""
+    from tqdm import tqdm
+
+    entry = bearing_entry(bearing)
+    others = {}
+    for key in other_bearing or []:
+        e = bearing_entry(key)
+        if e.bearing == entry.bearing:
+            raise InputError("other-bearing", key, "a bearing other than --bearing")
+        others[e.key] = e.bearing
+    line_hz = _line(line)
+    tol = parse_tolerance(tolerance)
+    if plot and len(files) > 1:
+        raise InputError("plot", plot, "one input file (a figure shows one record)")
+    if len(files) == 1:
+        sig, d = _diagnose_one(files[0], entry, others, fs, rpm, channel, line_hz, tol)
+        _report_one(sig, entry, d, json_out, plot)
+        return
+    rows = []
+    for path in tqdm(files, desc="diagnose", unit="file", disable=len(files) < 3, leave=False):
+        sig, d = _diagnose_one(path, entry, others, fs, rpm, channel, line_hz, tol)
+        out = d.as_dict() if json_out else {}
+        out.update({"file": sig.source, "channel": sig.channel, "bearing": entry.key,
+                    "diagnosis": d.diagnosis, "confidence": d.confidence, "route": d.route,
+                    "slip": d.evidence[d.diagnosis].slip if d.diagnosis != "none" else None,
+                    "fault_lines": _fault_lines(d), "rpm": d.shaft_hz * 60, "shaft_source": d.shaft_source,
+                    **_record_stats(sig.samples)})
+        rows.append(out)
+    if json_out:
+        emit_json(rows)
+        return
+    typer.echo(f"{'file':24s} {'diagnosis':9s} {'conf':>5s} {'route':5s} {'slip':>7s} {'rpm':>7s} "
+               f"{'rms':>9s} {'kurt':>6s} {'crest':>6s}  top fault lines")
+    for r in rows:
+        slip = f"{r['slip']:+.2%}" if r["slip"] is not None else "-"
+        typer.echo(f"{Path(r['file']).name[:24]:24s} {r['diagnosis']:9s} {r['confidence']:5.2f} {r['route'] or '-':5s} "
+                   f"{slip:>7s} {r['rpm']:7.1f} {r['rms']:9.4g} {r['kurtosis']:6.2f} {r['crest_factor']:6.2f}  "
+                   + ", ".join(r["fault_lines"]))
+
+
+def _report_one(sig, entry, d, json_out: bool, plot: str | None) -> None:
     if plot:
         from bearingsim.spectrum_plots import save_figure, spectrum_figure
 
         band = d.chosen.envelope.band
-        what = f"band {band[0]:.0f}-{band[1]:.0f} Hz" if band else "full band"
+        what = f"{d.chosen.label}, band {band[0]:.0f}-{band[1]:.0f} Hz" if band else d.chosen.label
         title = (f"{_header(sig, entry, d.shaft_hz, d.shaft_source)}\nsquared envelope spectrum ({what}): "
                  f"diagnosis {d.diagnosis} (confidence {d.confidence:.2f})")
         fig = spectrum_figure(d.chosen.envelope.spectrum, d.report, title=title, unit=sig.units, envelope=True)
         save_figure(fig, plot)
     if json_out:
         out = d.as_dict()
-        out.update({"file": sig.source, "channel": sig.channel, "bearing": entry.key, "plot": plot})
+        out.update({"file": sig.source, "channel": sig.channel, "channel_default": bool(
+            sig.metadata.get("column_default") or sig.metadata.get("variable_default")),
+            "bearing": entry.key, "plot": plot, **_record_stats(sig.samples)})
         emit_json(out)
         return
-    typer.echo(_header(sig, entry, d.shaft_hz, d.shaft_source))
+    typer.echo(_header(sig, entry, d.shaft_hz, d.shaft_source) + f"; {_channel_note(sig)}")
     typer.echo(f"diagnosis: {d.diagnosis}   confidence {d.confidence:.2f}")
     for r in d.reasons:
         typer.echo(f"  {r}")
     for w in d.warnings:
         typer.echo(f"  warning: {w}")
     unit = f"{sig.units}^2" if sig.units.isalnum() else f"({sig.units or 'unit'})^2"
-    typer.echo(f"top envelope lines ({d.chosen.name}):  freq [Hz], amplitude [{unit}], over floor [dB], labels")
-    for p in d.report.top(6):
-        typer.echo(f"  {p.peak.freq:9.2f} {p.peak.amplitude:11.4g} {p.peak.prominence_db:6.1f}  "
-                   f"{', '.join(p.names()) or 'unexplained'}")
+    typer.echo(f"strongest envelope lines ({d.chosen.label}):  freq [Hz], amplitude [{unit}], over floor [dB], "
+               "explained as")
+    for f, a, db, lab in d.chosen.top_lines(6):
+        typer.echo(f"  {f:9.2f} {a:11.4g} {db:6.1f}  {lab or 'unexplained'}")
     if plot:
         typer.echo(f"plot written to {plot}")
 

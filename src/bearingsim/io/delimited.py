@@ -10,6 +10,7 @@ import numpy as np
 
 from bearingsim.errors import InputError
 from bearingsim.io.base import Signal, check_file, check_fs, check_samples, check_size, unreadable
+from bearingsim.io.netcdf import DEFAULT_VARIABLES
 from bearingsim.io.timeaxis import fs_from_times
 
 _TIME_NAMES = ("time", "t", "time_s", "time [s]", "time(s)", "time (s)", "seconds", "s")
@@ -43,7 +44,8 @@ def read_csv(path, *, fs=None, column: str | int | None = None, time_column: str
     fs : float or str, optional
         Sampling rate [Hz]. Without it the rate comes from the time column.
     column : str or int, optional
-        Column by name (header) or 0-based index; default: the first column that is not time.
+        Column by name (header) or 0-based index; default: ``accel_y`` or ``acceleration_y``
+        if present (as for NetCDF), else the first column that is not time.
     time_column : str or int, optional
         Column of sample times [s]; default: a column named ``time`` or ``t`` if present.
 
@@ -101,7 +103,11 @@ def read_csv(path, *, fs=None, column: str | int | None = None, time_column: str
         candidates = [i for i in range(len(names)) if i != t_idx]
         if not candidates:
             raise InputError("column", None, "a data column besides the time column")
-        c_idx = candidates[0]
+        # The same default as a simulation file (netcdf.DEFAULT_VARIABLES: the vertical
+        # acceleration), so that a CSV export of a NetCDF file reads the same channel; else the
+        # first data column. The reader records which (metadata "column_default").
+        preferred = [i for i in candidates if names[i].lower() in DEFAULT_VARIABLES]
+        c_idx = preferred[0] if preferred else candidates[0]
     else:
         c_idx = index_of(column, "column")
     if c_idx == t_idx:
@@ -116,7 +122,7 @@ def read_csv(path, *, fs=None, column: str | int | None = None, time_column: str
         raise InputError("fs", None, "a sampling rate (the file has no time column)")
     m = _UNIT_IN_NAME.search(name) if header else None
     units = m.group(1) if m else ""
-    meta = {"format": "csv", "columns": names, "column": name,
+    meta = {"format": "csv", "columns": names, "column": name, "column_default": column is None,
             "time_column": names[t_idx] if t_idx is not None else None}
     return Signal(samples=x, fs=fs_hz, units=units, channel=name, shaft_hz=None, metadata=meta,
                   source=str(Path(path)))

@@ -109,7 +109,8 @@ def read_netcdf(path, *, fs=None, channel: str | None = None) -> Signal:
             if not (math.isfinite(shaft) and shaft > 0):
                 raise InputError("shaft_hz", shaft, "a positive shaft speed [Hz]")
         units = str(da.attrs.get("units", ""))
-        meta = {"format": "netcdf", "variable": var, "variables": list(map(str, ds.data_vars)), "attrs": attrs}
+        meta = {"format": "netcdf", "variable": var, "variable_default": channel is None,
+                "variables": list(map(str, ds.data_vars)), "attrs": attrs}
         for k, v in list(attrs.items()):
             if isinstance(v, str) and v[:1] in "[{":
                 try:
