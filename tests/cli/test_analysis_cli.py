@@ -176,3 +176,40 @@ def test_speed_estimated_when_neither_given_nor_stored(cli, tmp_path):
     d = r.json()
     assert d["shaft_source"] == "estimated"
     assert d["rpm"] == pytest.approx(1776, rel=0.002)
+
+
+def test_diagnose_several_files_table_and_json_list(cli, data_dir):
+    files = [data_dir / "cwru/105.mat", data_dir / "cwru/130.mat"]
+    r = cli("diagnose", *files, "--bearing", "6205", "--other-bearing", "6203", "--fs", "12000", "--line", "60")
+    assert r.code == 0, r.err
+    rows = [ln.split() for ln in r.out.strip().splitlines()]
+    assert rows[0][:3] == ["file", "diagnosis", "conf"]
+    assert [row[:2] for row in rows[1:]] == [["105.mat", "inner"], ["130.mat", "outer"]]
+    r = cli("diagnose", *files, "--bearing", "6205", "--fs", "12000", "--line", "60", "--json")
+    out = r.json()
+    assert isinstance(out, list) and [d["diagnosis"] for d in out] == ["inner", "outer"]
+    for d in out:
+        assert {"rms", "kurtosis", "crest_factor", "route", "slip", "fault_lines"} <= set(d)
+        assert d["crest_factor"] > 1 and d["kurtosis"] > 0
+
+
+def test_diagnose_other_bearing_must_differ_and_plot_needs_one_file(cli, data_dir, tmp_path):
+    f = data_dir / "cwru/105.mat"
+    _one_line_error(cli("diagnose", f, "--bearing", "6205", "--other-bearing", "6205", "--fs", "12000"),
+                    "other-bearing")
+    _one_line_error(cli("diagnose", f, f, "--bearing", "6205", "--fs", "12000", "--plot", tmp_path / "x.png"),
+                    "plot")
+    _one_line_error(cli("diagnose", f, "--bearing", "6205", "--other-bearing", "nosuch", "--fs", "12000"),
+                    "bearing")
+
+
+def test_diagnose_announces_a_default_channel(cli, tmp_path):
+    p = tmp_path / "rec.csv"
+    fs = 12_000.0
+    rng = np.random.default_rng(2)
+    t = np.arange(int(2 * fs)) / fs
+    np.savetxt(p, np.column_stack([t, rng.normal(size=t.size), rng.normal(size=t.size)]), delimiter=",",
+               header="time,acceleration_x,acceleration_y", comments="")
+    r = cli("diagnose", p, "--bearing", "6205", "--rpm", "1796")
+    assert r.code == 0, r.err
+    assert "channel acceleration_y (the default" in r.out

@@ -1,0 +1,142 @@
+"""The diagnosis method on signals whose answer is known (issue 11's failure cases)."""
+
+import numpy as np
+import pytest
+import scipy.signal
+
+from bearingsim.catalog import get_bearing
+from bearingsim.diagnose import diagnose
+from bearingsim.errors import InputError
+from bearingsim.evidence import MIN_EXCESS, exact_sources, explain, fault_sources, significant_peaks
+from bearingsim.io import read_signal
+from bearingsim.kinematics import characteristic_frequencies
+from bearingsim.peaks import label_peaks, max_sideband_order
+from bearingsim.signal import amplitude_spectrum, envelope_spectrum
+from bearingsim.signal.prewhiten import ar_residual, cepstrum_prewhiten
+from bearingsim.signal.synthetic import fault_signal
+
+B6205 = get_bearing("skf-6205-2rs-jem")
+B6203 = get_bearing("skf-6203-2rs-jem")
+FR = 29.95
+FS = 12_000.0
+
+
+def _fault(fault_hz, *, snr_db=-8.0, modulation_hz=None, depth=0.0, tones=(), seed=1, duration=10.0):
+    return fault_signal(fs=FS, duration=duration, fault_hz=fault_hz, resonance_hz=3000.0, damping_ratio=0.05,
+                        snr_db=snr_db, jitter=0.005, modulation_hz=modulation_hz, modulation_depth=depth,
+                        tones=tones, seed=seed).samples
+
+
+def test_a_strong_unrelated_line_does_not_hide_a_fault():
+    # The old rule "6 dB above every peak it does not explain" answered none when any other line
+    # was near; here a pure modulation at 1.37 x BPFO (no family's) is as strong as the fault.
+    cf = characteristic_frequencies(B6205, FR)
+    x = _fault(cf.bpfo_hz)
+    t = np.arange(x.size) / FS
+    carrier = np.sin(2 * np.pi * 2500 * t)
+    x = x + 3 * x.std() * (1 + np.cos(2 * np.pi * 1.37 * cf.bpfo_hz * t)) * carrier
+    d = diagnose(x, FS, B6205, shaft_hz=FR, line_hz=60.0)
+    assert d.diagnosis == "outer", d.reasons
+    assert {1, 2, 3} <= set(d.evidence["outer"].harmonics)
+
+
+def test_inner_race_sidebands_of_any_order_count_for_the_fault():
+    # An inner-race fault deeply modulated by the shaft: its envelope has BPFI +- k fr with k up
+    # to 4; the old labeller called BPFI - 4 fr "unexplained" and the fault "none".
+    cf = characteristic_frequencies(B6205, FR)
+    x = _fault(cf.bpfi_hz, modulation_hz=FR, depth=0.9, snr_db=-6.0)
+    d = diagnose(x, FS, B6205, shaft_hz=FR, line_hz=60.0)
+    assert d.diagnosis == "inner", d.reasons
+    ev = d.evidence["inner"]
+    assert ev.n_sidebands >= 2 and max(abs(j) for j in ev.sideband_orders) >= 1
+    assert max_sideband_order(cf.bpfi_hz, FR, 0.02) == 5  # 5.415 fr: orders 1..5 stay clear of 2xBPFI
+
+
+def test_labels_reach_the_highest_harmonic_the_range_holds():
+    # 11 x BPFO used to be labelled 7xBPFI+2fr (labels stopped at 10 harmonics)
+    cf = characteristic_frequencies(B6205, FR)
+    fs, n = 4000.0, 80_000
+    t = np.arange(n) / fs
+    x = np.random.default_rng(3).normal(0, 0.01, n)
+    for k in range(1, 13):
+        x += np.sin(2 * np.pi * k * cf.bpfo_hz * t)
+    rep = label_peaks(amplitude_spectrum(x, fs), cf, f_range=(5.0, 1400.0), tolerance=0.001)
+    names = {p.peak.freq: p.names() for p in rep.peaks}
+    f11 = min(names, key=lambda f: abs(f - 11 * cf.bpfo_hz))
+    assert names[f11][0] == "11xBPFO"
+
+
+def test_another_bearing_on_the_shaft_is_reported_as_its_own():
+    # a 6205 outer-race fault seen from the 6203: with --other-bearing its lines are the 6205's
+    cf5 = characteristic_frequencies(B6205, FR)
+    x = _fault(cf5.bpfo_hz, snr_db=-4.0)
+    d = diagnose(x, FS, B6203, shaft_hz=FR, line_hz=60.0, other_bearings={"skf-6205-2rs-jem": B6205})
+    assert d.diagnosis == "none", d.reasons
+    assert any(o["fault"] == "outer" for o in d.other_bearings["skf-6205-2rs-jem"])
+    assert any("other bearing skf-6205-2rs-jem: outer" in r for r in d.reasons)
+
+
+def _healthy(seed: int, fr: float) -> np.ndarray:
+    """Coloured noise with shaft modulation and harmonics and mains lines (no bearing fault)."""
+    rng = np.random.default_rng(seed)
+    n = int(10 * FS)
+    t = np.arange(n) / FS
+    w = 2 * np.pi * rng.uniform(1500, 4500) / FS
+    r = np.exp(-rng.uniform(0.02, 0.1) * w)
+    x = scipy.signal.lfilter([1], [1, -2 * r * np.cos(w), r * r], rng.standard_normal(n))
+    x = x / x.std() * (1 + rng.uniform(0, 0.3) * np.cos(2 * np.pi * fr * t))
+    for k in range(1, 6):
+        x += rng.uniform(0, 0.5) / k * np.cos(2 * np.pi * k * fr * t + rng.uniform(0, 6))
+    for k in (1, 2, 3):
+        x += rng.uniform(0, 0.2) * np.cos(2 * np.pi * 60 * k * t + rng.uniform(0, 6))
+    return x
+
+
+def test_false_alarms_on_healthy_signals_stay_near_the_calibrated_rate():
+    # MIN_EXCESS was set so that ~5.8 % of synthetic healthy records get a fault call
+    # (bench/bench_false_alarm.py, 120 records). These 16 are other seeds: at that rate the
+    # chance of 4 or more false calls is 1.3 %.
+    calls = [diagnose(_healthy(1000 + i, 22.0 + i * 0.5), FS, (B6205, B6203)[i % 2], shaft_hz=22.0 + i * 0.5,
+                      line_hz=60.0).diagnosis for i in range(16)]
+    assert sum(c != "none" for c in calls) <= 3, calls
+    assert MIN_EXCESS == 6.0
+
+
+def test_a_dead_sensor_is_not_a_healthy_bearing():
+    with pytest.raises(InputError, match="dead sensor"):
+        diagnose(np.zeros(120_000), FS, B6205, shaft_hz=FR)
+    with pytest.raises(InputError, match="dead sensor"):
+        diagnose(np.full(120_000, 0.3), FS, B6205, shaft_hz=FR)
+
+
+def test_surrogates_tell_a_comb_from_chance():
+    # the same spectrum: the true BPFO comb is present, a comb at a carrier that no line follows is not
+    cf = characteristic_frequencies(B6205, FR)
+    env = envelope_spectrum(_fault(cf.bpfo_hz), FS)
+    peaks = significant_peaks(env.spectrum, (5.0, 1000.0))
+    ev = explain(peaks, fault_sources(cf) + exact_sources(FR, 60.0), 900.0)
+    assert ev["outer"].present and ev["outer"].excess > 5 * MIN_EXCESS
+    assert not ev["inner"].present and not ev["ball"].present
+    assert ev["outer"].matches[0].slip == pytest.approx(0.0, abs=2e-3)
+
+
+def test_prewhitening_flattens_lines_and_keeps_impulses():
+    cf = characteristic_frequencies(B6205, FR)
+    x = _fault(cf.bpfo_hz, snr_db=0.0, tones=((FR, 20.0), (60.0, 10.0)))
+    y = cepstrum_prewhiten(x)
+    spec = np.abs(np.fft.rfft(y))
+    assert np.allclose(spec[1:-1], spec[1], rtol=1e-6)  # unit magnitude: no line dominates
+    e, order = ar_residual(x)
+    import scipy.stats
+    assert scipy.stats.kurtosis(e) > scipy.stats.kurtosis(x) + 1  # the discrete tones are predicted away
+    assert order in (16, 32, 64, 128)
+
+
+def test_csv_reads_the_same_default_channel_as_netcdf(tmp_path):
+    p = tmp_path / "rec.csv"
+    t = np.arange(1000) / 1000.0
+    np.savetxt(p, np.column_stack([t, np.sin(t), np.cos(t)]), delimiter=",",
+               header="time,acceleration_x,acceleration_y", comments="")
+    s = read_signal(p)
+    assert s.channel == "acceleration_y" and s.metadata["column_default"]
+    assert read_signal(p, column="acceleration_x").metadata["column_default"] is False
