@@ -279,11 +279,11 @@ def _rival_excess(view_sources: dict, fault: str, name: str) -> float:
                 if v.present and n not in own), default=0.0)
 
 
-def fault_confidence(excess: float, rival: float) -> float:
+def fault_confidence(excess: float, rival: float, margin: float = MIN_EXCESS) -> float:
     """E / (E + max(E_min, C)) (module docstring, step 5) [-]."""
     if excess <= 0:
         return 0.0
-    return float(excess / (excess + max(MIN_EXCESS, rival)))
+    return float(excess / (excess + max(margin, rival)))
 
 
 def _fault_evidence(name: str, sources: dict, peaks: PeakSet, cf: CharacteristicFrequencies,
@@ -293,7 +293,7 @@ def _fault_evidence(name: str, sources: dict, peaks: PeakSet, cf: Characteristic
     main = ev.matches[0]
     cage = ev.matches[1].harmonics if len(ev.matches) > 1 else ()
     top = max(main.lines, key=lambda i: peaks.evidence[i]) if main.lines else None
-    conf = fault_confidence(ev.excess, _rival_excess(sources, fault, name)) if ev.present else 0.0
+    conf = fault_confidence(ev.excess, _rival_excess(sources, fault, name), ev.margin) if ev.present else 0.0
     return FaultEvidence(
         fault=fault, family=CARRIER[fault], kinematic_hz=float(ev.source.combs[0].f0), route="",
         slip=main.slip if main.lines else None, harmonics=main.harmonics, n_sidebands=len(main.sidebands),
@@ -304,14 +304,14 @@ def _fault_evidence(name: str, sources: dict, peaks: PeakSet, cf: Characteristic
         dominant=decided, confidence=conf)
 
 
-def _describe(ev: FaultEvidence) -> str:
+def _describe(ev: FaultEvidence, margin: float) -> str:
     if not ev.harmonics:
         return f"{ev.fault}: no {ev.family.upper()} comb"
     hs = ",".join(map(str, ev.harmonics))
     txt = (f"{ev.fault}: {ev.family.upper()} harmonics {hs} at slip {ev.slip:+.2%}, {ev.n_sidebands} sidebands"
            + (f", FTF harmonics {','.join(map(str, ev.cage_harmonics))}" if ev.cage_harmonics else "")
            + f"; evidence {ev.score:.1f} vs {ev.null_max:.1f} for the best surrogate comb "
-           + ("(present)" if ev.present else f"(needs {MIN_EXCESS:g} more)"))
+           + ("(present)" if ev.present else f"(needs {ev.null_max + margin - ev.score:.1f} more)"))
     return txt
 
 
@@ -325,7 +325,8 @@ def check_live_signal(x: np.ndarray) -> None:
 
 def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = None,
              shaft_source: str = "given", nominal_hz: float | None = None, line_hz: float = 50.0,
-             tolerance: float = 0.02, other_bearings=None) -> Diagnosis:
+             tolerance: float = 0.02, other_bearings=None, p_bin: float = 0.01,
+             min_excess: float = MIN_EXCESS) -> Diagnosis:
     """Diagnose a bearing signal from its squared envelope spectra (see the module docstring).
 
     Parameters
@@ -350,6 +351,12 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
     other_bearings : dict, optional
         Other bearings on the same shaft, {name: BallBearing}: their fault lines are explained
         and reported as theirs instead of counting for or against the diagnosed one.
+    p_bin : float
+        Probability that noise reaches a significant peak's height in one bin [-]
+        (:func:`bearingsim.evidence.significant_peaks`).
+    min_excess : float
+        Presence margin over the best surrogate [log10 units]; the default comes from a
+        measured false-alarm rate (:data:`bearingsim.evidence.MIN_EXCESS`).
 
     Returns
     -------
@@ -361,6 +368,10 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         raise InputError("bearing", bearing, "a BallBearing (see bearingsim.catalog.get_bearing)")
     if not (isinstance(tolerance, (int, float)) and 0 < tolerance < 0.2):
         raise InputError("tolerance", tolerance, "a relative slip tolerance 0 < t < 0.2 (e.g. 0.02)")
+    if not (isinstance(p_bin, (int, float)) and 0 < p_bin < 0.5):
+        raise InputError("p_bin", p_bin, "a probability 0 < p < 0.5 (e.g. 0.01)")
+    if not (isinstance(min_excess, (int, float)) and np.isfinite(min_excess) and min_excess >= 0):
+        raise InputError("min_excess", min_excess, "a margin >= 0 [log10 units] (default 6)")
     others = dict(other_bearings or {})
     for name, b in others.items():
         if not isinstance(b, BallBearing):
@@ -414,8 +425,8 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
     spectra["drs"] = EnvelopeSpectrum(spectra["drs"].spectrum, spectra["drs"].band, kg)
     found = {}
     for name, env in spectra.items():
-        peaks = significant_peaks(env.spectrum, f_range)
-        found[name] = (env, peaks, explain(peaks, sources, f_max, tolerance=tolerance))
+        peaks = significant_peaks(env.spectrum, f_range, p_bin=p_bin)
+        found[name] = (env, peaks, explain(peaks, sources, f_max, tolerance=tolerance, margin=min_excess))
 
     def best_in(routes):
         cands = [(ev.excess, route, ev.source.name) for route in routes
@@ -440,7 +451,8 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         route = decided[1]
     else:
         # the route where some fault came closest to the margin
-        closeness = {v.name: max(max(0.0, e.excess) / MIN_EXCESS for e in v.evidence.values()) for v in views}
+        closeness = {v.name: max(max(0.0, e.excess) / max(min_excess, 1e-9) for e in v.evidence.values())
+                     for v in views}
         chosen = by_name[max(closeness, key=closeness.get)]
         answer, route = "none", None
         confidence = float(1.0 - min(1.0, closeness[chosen.name]))
@@ -448,7 +460,7 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         f" ({chosen.envelope.band[0]:.0f}-{chosen.envelope.band[1]:.0f} Hz, AR order {ar_order})"
         if route == "drs" else "") if route else
         "no route shows a fault comb beating its surrogates by the margin"]
-    reasons += [_describe(chosen.evidence[f]) for f in FAULTS]
+    reasons += [_describe(chosen.evidence[f], min_excess) for f in FAULTS]
     for v in views:
         if v.name == chosen.name:
             continue
@@ -466,7 +478,7 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         reasons.append(f"other bearing {name}: {best['fault']} lines present ({ROUTES[best['route']]}, "
                        f"excess {best['excess']:.1f}), explained as that bearing's")
     inputs = {"fs": float(fs), "n_samples": int(x.size), "bearing": bearing.name, "shaft_hz": float(shaft_hz),
-              "line_hz": line_hz, "tolerance": tolerance, "min_excess": MIN_EXCESS,
+              "line_hz": line_hz, "tolerance": tolerance, "min_excess": min_excess, "p_bin": p_bin,
               "other_bearings": {n: b.name for n, b in others.items()}, "ar_order": ar_order}
     return Diagnosis(answer, float(confidence), route, float(shaft_hz), shaft_source, cf, chosen, tuple(views),
                      kg.best, speed, reasons, warnings, inputs, bool(scale_confirmed), others_present)

@@ -52,10 +52,10 @@ SIDEBAND_WEIGHT = 0.5
 MATCH_BINS = 1.5
 #: Smallest excess of a present source over its best surrogate, in log10 units (the lines it
 #: explains are 10^6 times less likely as noise than the best chance comb's). Derived from a
-#: false-alarm probability, not from records: on 120 synthetic healthy signals (coloured noise,
-#: shaft modulation and harmonics, mains lines; three bearings; bench/bench_false_alarm.py)
-#: the largest excess of any fault in any of the three routes was >= 6 in 5.8 % of them, so a
-#: healthy machine is called faulty about once in 20 records.
+#: false-alarm probability, not from records: on 120 synthetic healthy records (coloured noise,
+#: shaft modulation and harmonics, mains lines; three bearings; `bench/bench_false_alarm.py
+#: --seed 1`) the largest excess of any fault in any of the three routes reached 6 in 5.0 % of
+#: them (1.7 % at 7, 6.7 % at 5): a healthy machine is called faulty about once in 20 records.
 MIN_EXCESS = 6.0
 FAULTS = ("outer", "inner", "ball")
 
@@ -200,6 +200,7 @@ class SourceEvidence:
     score: float
     null_max: float
     matches: tuple = field(default=())
+    margin: float = MIN_EXCESS
 
     @property
     def excess(self) -> float:
@@ -208,10 +209,10 @@ class SourceEvidence:
 
     @property
     def present(self) -> bool:
-        """Scored, and beats every surrogate by MIN_EXCESS (exact sources: >= 2 harmonics)."""
+        """Scored, and beats every surrogate by ``margin`` (exact sources: >= 2 harmonics)."""
         if self.source.exact:
             return self.score > 0
-        return self.score > 0 and self.excess >= MIN_EXCESS
+        return self.score > 0 and self.excess >= self.margin
 
     @property
     def peak_indices(self) -> list[int]:
@@ -308,7 +309,7 @@ def comb_scores(peaks: PeakSet, comb: Comb, f_max: float, free: np.ndarray, *, t
 
 
 def source_evidence(peaks: PeakSet, source: Source, f_max: float, free: np.ndarray, *,
-                    tolerance: float) -> SourceEvidence:
+                    tolerance: float, margin: float = MIN_EXCESS) -> SourceEvidence:
     """Score of a source and of its surrogates on the free peaks (module docstring, 2-3)."""
     scales = np.ones(1) if source.exact else np.r_[1.0, 1.0 + SURROGATE_SCALES]
     total = np.zeros(scales.size)
@@ -318,19 +319,20 @@ def source_evidence(peaks: PeakSet, source: Source, f_max: float, free: np.ndarr
         total += sc
         matches.append(m)
     null = float(total[1:].max()) if total.size > 1 else 0.0
-    return SourceEvidence(source, float(total[0]), null, tuple(matches))
+    return SourceEvidence(source, float(total[0]), null, tuple(matches), margin)
 
 
-def explain(peaks: PeakSet, sources, f_max: float, *, tolerance: float = 0.02) -> dict:
+def explain(peaks: PeakSet, sources, f_max: float, *, tolerance: float = 0.02,
+            margin: float = MIN_EXCESS) -> dict:
     """Sources present in a spectrum, strongest first, each scored on the lines the stronger
     ones left (module docstring, step 4). Returns {name: SourceEvidence} of every source;
     the present ones in the order they claimed their lines."""
     free = np.ones(peaks.size, dtype=bool)
-    first = {s.name: source_evidence(peaks, s, f_max, free, tolerance=tolerance) for s in sources}
+    first = {s.name: source_evidence(peaks, s, f_max, free, tolerance=tolerance, margin=margin) for s in sources}
     order = sorted(first, key=lambda n: -first[n].excess if first[n].present else math.inf)
     out = {}
     for name in order:
-        ev = source_evidence(peaks, first[name].source, f_max, free, tolerance=tolerance)
+        ev = source_evidence(peaks, first[name].source, f_max, free, tolerance=tolerance, margin=margin)
         out[name] = ev
         if ev.present:
             free[ev.peak_indices] = False

@@ -93,9 +93,9 @@ def _healthy(seed: int, fr: float) -> np.ndarray:
 
 
 def test_false_alarms_on_healthy_signals_stay_near_the_calibrated_rate():
-    # MIN_EXCESS was set so that ~5.8 % of synthetic healthy records get a fault call
-    # (bench/bench_false_alarm.py, 120 records). These 16 are other seeds: at that rate the
-    # chance of 4 or more false calls is 1.3 %.
+    # MIN_EXCESS was set so that ~5 % of synthetic healthy records get a fault call
+    # (bench/bench_false_alarm.py, 120 records). These 16 are other seeds: at 5 % the chance
+    # of 4 or more false calls is 0.7 %.
     calls = [diagnose(_healthy(1000 + i, 22.0 + i * 0.5), FS, (B6205, B6203)[i % 2], shaft_hz=22.0 + i * 0.5,
                       line_hz=60.0).diagnosis for i in range(16)]
     assert sum(c != "none" for c in calls) <= 3, calls

@@ -1,0 +1,134 @@
+"""`diagnose` on every development record, scored against the truth, beside the plain envelope.
+
+Prints the score table of issue 11 (CWRU fan end: Y-graded right, P/N-graded right, wrong fault
+types called; MFPT right; the four drive-end records), for
+
+- ``bearingsim``: :func:`bearingsim.diagnose.diagnose` with the stored speed, the other bearing on
+  the shaft given (``--other-bearing``), mains 60 Hz (both rigs are in the USA);
+- ``plain envelope``: the reference measured in the same run - the squared envelope spectrum of the
+  raw signal, and the fault whose kinematic frequency has the largest line within 2 %;
+
+and the seconds per record of each (one core). ``--sensitivity`` also scores the method with
+other settings of its two thresholds, per split (fan end vs MFPT + drive end), to show that the
+chosen values were not picked on the records (docs/analysis.md).
+
+Run: ``PYTHONPATH=src python bench/bench_diagnosis.py [--sensitivity] [--json]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from devset import read, records  # noqa: E402
+
+from bearingsim.catalog import get_bearing  # noqa: E402
+from bearingsim.diagnose import diagnose  # noqa: E402
+from bearingsim.kinematics import characteristic_frequencies  # noqa: E402
+from bearingsim.signal import envelope_spectrum  # noqa: E402
+
+
+def plain_envelope(x, fs, bearing, shaft_hz) -> str:
+    """The fault whose kinematic frequency has the largest envelope line within 2 %."""
+    cf = characteristic_frequencies(bearing, shaft_hz)
+    env = envelope_spectrum(x, fs)
+    best = None
+    for fault, fc in (("outer", cf.bpfo_hz), ("inner", cf.bpfi_hz), ("ball", cf.bsf_hz), ("ball", cf.two_bsf_hz)):
+        m = abs(env.freq - fc) <= 0.02 * fc
+        v = float(env.amplitude[m].max())
+        if best is None or v > best[1]:
+            best = (fault, v)
+    return best[0]
+
+
+def score(rows: list[dict], key: str) -> dict:
+    fe = [r for r in rows if r["set"] == "fe"]
+    y = [r for r in fe if r["grade"].startswith("Y")]
+    pn = [r for r in fe if not r["grade"].startswith("Y")]
+    mf = [r for r in rows if r["set"] == "mfpt"]
+    de = [r for r in rows if r["set"] == "de"]
+    right = lambda rs: sum(r[key] == r["fault"] for r in rs)  # noqa: E731
+    return {"fe_Y_right": right(y), "fe_Y": len(y), "fe_PN_right": right(pn), "fe_PN": len(pn),
+            "fe_wrong_type": sum(r[key] not in ("none", r["fault"]) for r in fe),
+            "mfpt_right": right(mf), "mfpt": len(mf),
+            "de": {r["name"]: r[key] for r in de},
+            "s_per_record": sum(r[key + "_s"] for r in rows) / max(1, len(rows))}
+
+
+def run(recs, **kw) -> list[dict]:
+    rows = []
+    for rec in recs:
+        sig = read(rec)
+        brg = get_bearing(rec["bearing"])
+        row = {k: rec[k] for k in ("name", "set", "fault", "grade")}
+        t0 = time.process_time()
+        row["plain"] = plain_envelope(sig.samples, sig.fs, brg, sig.shaft_hz)
+        row["plain_s"] = time.process_time() - t0
+        others = {rec["other"]: get_bearing(rec["other"])} if rec["other"] else None
+        t0 = time.process_time()
+        d = diagnose(sig.samples, sig.fs, brg, shaft_hz=sig.shaft_hz, shaft_source="file", line_hz=60.0,
+                     other_bearings=others, **kw)
+        row["bearingsim_s"] = time.process_time() - t0
+        row["bearingsim"] = d.diagnosis
+        row["route"] = d.route
+        row["confidence"] = d.confidence
+        rows.append(row)
+    return rows
+
+
+def table(scores: dict) -> str:
+    head = "| method | FE Y-graded right | FE P/N right | FE wrong type | MFPT right | DE 97/105/118/130 | s/record |"
+    lines = [head, "|---|---|---|---|---|---|---|"]
+    for name, s in scores.items():
+        de = "/".join(s["de"].get(k, "-") for k in ("97", "105", "118", "130"))
+        lines.append(f"| {name} | {s['fe_Y_right']}/{s['fe_Y']} | {s['fe_PN_right']}/{s['fe_PN']} | "
+                     f"{s['fe_wrong_type']} | {s['mfpt_right']}/{s['mfpt']} | {de} | {s['s_per_record']:.3f} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sensitivity", action="store_true", help="also other threshold settings, per split")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    try:
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
+    except (AttributeError, OSError):
+        pass
+    recs = records()
+    if not recs:
+        sys.exit("no development records found (set BEARINGSIM_DATA)")
+    rows = run(recs)
+    scores = {"bearingsim": score(rows, "bearingsim"), "plain envelope": score(rows, "plain")}
+    print(f"{len(recs)} development records; stored speeds; CPU seconds on one core\n")
+    print(table(scores))
+    print("\nper record: " + ", ".join(f"{r['name']}:{r['bearingsim']}" + ("" if r["bearingsim"] == r["fault"] else "(x)")
+                                      for r in rows))
+    out = {"scores": scores, "rows": rows}
+    if args.sensitivity:
+        print("\nsensitivity (fan end | MFPT + drive end): Y right, P/N right, wrong type | MFPT right, DE")
+        sens = {}
+        for p_bin in (0.01, 0.001):
+            for margin in (4.0, 6.0, 8.0):
+                r2 = run(recs, p_bin=p_bin, min_excess=margin)
+                s = score(r2, "bearingsim")
+                sens[f"p_bin={p_bin:g} margin={margin:g}"] = s
+                de = "/".join(s["de"].get(k, "-") for k in ("97", "105", "118", "130"))
+                print(f"  p_bin {p_bin:<6g} margin {margin:<3g}: {s['fe_Y_right']}/{s['fe_Y']}, {s['fe_PN_right']}/"
+                      f"{s['fe_PN']}, {s['fe_wrong_type']} | {s['mfpt_right']}/{s['mfpt']}, {de}")
+        out["sensitivity"] = sens
+    if args.json:
+        print(json.dumps(out, indent=1, default=str))
+
+
+if __name__ == "__main__":
+    main()

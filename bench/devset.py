@@ -1,0 +1,44 @@
+"""The development records of ../shared/data (its README) with their truth, for the benchmarks.
+
+Each record: name, path, sampling rate and channel to read, the diagnosed bearing, the other
+bearing on the same shaft, the true fault, Smith & Randall's best grade (CWRU fan end) and the
+set it belongs to: ``fe`` (45 CWRU fan-end records), ``mfpt`` (9), ``de`` (the four CWRU
+drive-end records).
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ.get("BEARINGSIM_DATA", ROOT.parent / "shared" / "data"))
+FE, DE, NICE = "skf-6203-2rs-jem", "skf-6205-2rs-jem", "mfpt-nice"
+
+
+def records() -> list[dict]:
+    """Every development record present under DATA."""
+    out = []
+    grades = DATA / "cwru-fe" / "GRADES.csv"
+    if grades.exists():
+        for row in csv.DictReader(grades.open()):
+            out.append(dict(name=Path(row["file"]).stem, path=DATA / row["file"], fs=12_000.0, channel="FE",
+                            bearing=FE, other=DE, fault=row["fault"], grade=row["grade_best"], set="fe"))
+    for p in sorted((DATA / "mfpt").glob("*.mat")):
+        out.append(dict(name=p.stem, path=p, fs=None, channel=None, bearing=NICE, other=None,
+                        fault="outer" if p.stem.startswith("Outer") else "inner", grade="Y", set="mfpt"))
+    for n, fault, grade in (("97", "none", "-"), ("105", "inner", "Y"), ("118", "ball", "N"), ("130", "outer", "Y")):
+        p = DATA / "cwru" / f"{n}.mat"
+        if p.exists():
+            out.append(dict(name=n, path=p, fs=48_000.0 if n == "97" else 12_000.0, channel="DE", bearing=DE,
+                            other=FE, fault=fault, grade=grade, set="de"))
+    return out
+
+
+def read(rec: dict):
+    """The record's signal (bearingsim.io.read_signal)."""
+    from bearingsim.io import read_signal
+
+    kw = {k: rec[k] for k in ("fs", "channel") if rec[k]}
+    return read_signal(rec["path"], **kw)
