@@ -386,6 +386,11 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         if len(speed.harmonics) < 2:
             warnings.append(f"shaft speed estimate {speed.shaft_hz:.3f} Hz rests on {len(speed.harmonics)} "
                             "harmonic(s); give the speed if known")
+        if nominal_hz is None:
+            # docs/analysis.md, "Known limits of the method": without a nominal speed the search
+            # over 5-100 Hz can lock on a fraction or a multiple of the shaft speed
+            warnings.append(f"speed estimated at {speed.rpm:.0f} rpm from the spectrum alone, without a nominal "
+                            "speed: it can be a fraction or a multiple of the true one; give --rpm")
     else:
         if not (np.isfinite(shaft_hz) and shaft_hz > 0):
             raise InputError("rpm", shaft_hz, "a positive shaft speed")
