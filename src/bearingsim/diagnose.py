@@ -29,6 +29,7 @@ One method for every record, no per-record or per-data-set thresholds (docs/anal
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -135,8 +136,8 @@ class EnvelopeView:
         :class:`bearingsim.evidence.SourceEvidence` of every source, present ones first.
     evidence : dict
         :class:`FaultEvidence` per fault of the diagnosed bearing.
-    report : PeakReport
-        The labelled peaks (:func:`bearingsim.peaks.label_peaks`), for display.
+    label_args : dict
+        Arguments of :func:`bearingsim.peaks.label_peaks` for :attr:`report`.
     """
 
     name: str
@@ -145,7 +146,13 @@ class EnvelopeView:
     peaks: PeakSet
     sources: dict
     evidence: dict
-    report: PeakReport
+    label_args: dict = field(default_factory=dict, repr=False)
+
+    @functools.cached_property
+    def report(self) -> PeakReport:
+        """The labelled peaks (computed when first asked for: only the chosen view's usually is)."""
+        return label_peaks(self.envelope.spectrum, humps=False, threshold_db=self.peaks.threshold_db,
+                           **self.label_args)
 
     def top_lines(self, n: int = 6) -> list[tuple]:
         """The n strongest significant lines (by evidence) as (freq [Hz], amplitude, height over
@@ -445,9 +452,8 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         for fault in FAULTS:
             e = _fault_evidence(fault, srcs, peaks, cf, decided is not None and decided[1:] == (name, fault))
             ev[fault] = FaultEvidence(**{**e.__dict__, "route": name})
-        rep = label_peaks(env.spectrum, cf, f_range=f_range, tolerance=tolerance, line_hz=line_hz,
-                          threshold_db=peaks.threshold_db, humps=False)
-        views.append(EnvelopeView(name, ROUTES[name], env, peaks, srcs, ev, rep))
+        views.append(EnvelopeView(name, ROUTES[name], env, peaks, srcs, ev,
+                                  dict(frequencies=cf, f_range=f_range, tolerance=tolerance, line_hz=line_hz)))
     by_name = {v.name: v for v in views}
     if decided is not None:
         chosen = by_name[decided[1]]
