@@ -28,6 +28,7 @@ def sweep(
     """
     from bearingsim.errors import InputError
     from bearingsim.sweep import Windowing, expand, load_sweep, run_sweep
+    from bearingsim.sweep.runner import check_windowing
     from bearingsim.units import parse_quantity
 
     spec = load_sweep(config)
@@ -42,6 +43,7 @@ def sweep(
         if step <= 0:
             raise InputError("--hop", hop, "a positive step, e.g. '0.05s'")
         windowing = Windowing(length, step)
+    check_windowing(spec, windowing)  # also in --dry-run, and before any store is made
     cases = expand(spec)
 
     if dry_run:

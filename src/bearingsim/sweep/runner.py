@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures as cf
+import math
 import multiprocessing
 import os
 import sys
@@ -19,11 +20,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
+from bearingsim._files import os_reason
 from bearingsim.errors import BearingsimError, InputError
 from bearingsim.sweep.cases import Case, CaseInputs, build_inputs, key_path
 from bearingsim.sweep.config import Sweep
 from bearingsim.sweep.execute import execute_case, worker_version
-from bearingsim.sweep.store import FAILED, OK, SweepStore, Windowing
+from bearingsim.sweep.store import FAILED, OK, SweepStore, Windowing, check_store_path
 
 SYNC_SECONDS = 5.0  # how often the typed per-case columns are rewritten from the records
 
@@ -392,16 +394,66 @@ def make_executor(workers: int | None = None, scheduler: str | None = None):
     return InProcess() if workers == 0 else LocalPool(workers)
 
 
-def signal_span(sweep: Sweep) -> float:
-    """Length of every case's signal, duration - discard, with simulate's defaults [s]."""
+def _time_axis(sweep: Sweep) -> tuple[float, float, float]:
+    """The sweep's shared (duration [s], fs [Hz], discard [s]), with simulate's defaults."""
     import inspect
 
     from bearingsim.simulate import simulate
 
     defaults = inspect.signature(simulate).parameters
-    duration = sweep.base.get("duration", defaults["duration"].default)
-    discard = sweep.base.get("discard", defaults["discard"].default)
-    return float(duration - discard)
+    return tuple(float(sweep.base.get(k, defaults[k].default)) for k in ("duration", "fs", "discard"))
+
+
+def signal_span(sweep: Sweep) -> float:
+    """Length of every case's signal, duration - discard, with simulate's defaults [s]."""
+    duration, _, discard = _time_axis(sweep)
+    return duration - discard
+
+
+def check_windowing(sweep: Sweep, windowing: Windowing | None) -> None:
+    """Raise InputError unless every case's signals can be cut into ``windowing``'s windows.
+
+    Checked from the config (fs, duration and discard are sweep-wide) before the store is
+    created: a window found too short only at the first result would leave a store holding it,
+    which then refuses the corrected command.
+    """
+    if windowing is None:
+        return
+    duration, fs, discard = _time_axis(sweep)
+    # As simulate counts its output samples (both ends of the kept span included).
+    n_time = int(math.floor((duration - discard) * fs * (1.0 + 1e-12) + 1e-9)) + 1
+    ns, _ = windowing.samples(fs)
+    if ns < 2 or ns > n_time:
+        raise InputError("--window", f"{windowing.length:g} s",
+                         f"{2 / fs:g} s to {duration - discard:g} s (2 to {n_time} samples at fs = {fs:g} Hz; "
+                         f"the signals hold duration - discard = {duration - discard:g} s)")
+
+
+#: Seconds to wait for a TCP connection to the scheduler before any store is created [s]. A
+#: scheduler that is up answers within milliseconds even across a data centre; a refused
+#: connection fails at once, so this only bounds the wait on an address that drops packets.
+PROBE_SECONDS = 5.0
+
+
+def check_scheduler_reachable(address: str, timeout: float = PROBE_SECONDS) -> None:
+    """Raise InputError if nothing accepts a TCP connection at a ``tcp://`` scheduler address.
+
+    A cheap probe (one socket connect) so that an unreachable scheduler is refused in seconds
+    instead of after distributed's 30 s timeout; other protocols are left to distributed.
+    """
+    import socket
+    import urllib.parse
+
+    parts = urllib.parse.urlsplit(address)
+    if parts.scheme != "tcp":
+        return
+    try:
+        with socket.create_connection((parts.hostname, parts.port), timeout=timeout):
+            pass
+    except OSError as exc:
+        reason = os_reason(exc) if not isinstance(exc, TimeoutError) else f"no answer within {timeout:g} s"
+        raise InputError("--scheduler", address,
+                         f"the address of a running Dask scheduler (could not connect: {reason})") from None
 
 
 def run_sweep(sweep: Sweep, cases: tuple[Case, ...], out: str | Path, *, workers: int | None = None,
@@ -435,48 +487,67 @@ def run_sweep(sweep: Sweep, cases: tuple[Case, ...], out: str | Path, *, workers
     -------
     SweepSummary
     """
+    # Everything is checked before anything is created: a rejected run must leave no store
+    # (holding a wrong window, or empty) that would then refuse the corrected command.
+    check_executor_options(workers, scheduler)
+    check_windowing(sweep, windowing)
+    check_store_path(out)
+    executor = None
+    if scheduler and not Path(out).exists():  # a new store: connect (and check versions) first
+        check_scheduler_reachable(scheduler)
+        executor = make_executor(workers, scheduler)
+    try:
+        with SweepStore.open(out, sweep, cases, windowing=windowing) as store:
+            return _run_open(store, sweep, cases, out, executor, workers, scheduler, progress, retry_failed,
+                             execute)
+    finally:
+        if executor is not None:
+            executor.close()
+
+
+def _run_open(store, sweep, cases, out, executor, workers, scheduler, progress, retry_failed, execute):
+    """run_sweep's work once the store is open (``executor``: already connected, closed by the
+    caller; or None: made here, and closed here)."""
     from tqdm.auto import tqdm
 
-    check_executor_options(workers, scheduler)
-    if windowing is not None:
-        span = signal_span(sweep)
-        if windowing.length > span:
-            raise InputError("--window", f"{windowing.length:g} s",
-                             f"at most the signal length, duration - discard = {span:g} s")
-    with SweepStore.open(out, sweep, cases, windowing=windowing) as store:
-        done = store.records
-        todo = [c for c in cases if c.index not in done or (retry_failed and done[c.index]["status"] != OK)]
-        skipped = len(cases) - len(todo)
-        tasks = [build_inputs(c, sweep.config_dir) for c in todo]
-        by_id = {c.case_id: c for c in todo}
+    done = store.records
+    todo = [c for c in cases if c.index not in done or (retry_failed and done[c.index]["status"] != OK)]
+    skipped = len(cases) - len(todo)
+    tasks = [build_inputs(c, sweep.config_dir) for c in todo]
+    by_id = {c.case_id: c for c in todo}
+    own = executor is None
+    if own:
+        if tasks and scheduler:
+            check_scheduler_reachable(scheduler)
         executor = make_executor(workers, scheduler) if tasks else InProcess()
-        computed = 0
-        t0 = time.perf_counter()
-        last_sync = time.monotonic()
-        bar = tqdm(total=len(cases), initial=skipped, unit="case", desc=sweep.name, file=sys.stderr,
-                   disable=not progress, dynamic_ncols=True, smoothing=0.05)
-        try:
-            n_failed = sum(1 for r in done.values() if r["status"] != OK) if not retry_failed else 0
-            for t, outcome in executor.run(execute, tasks):
-                case = by_id[t.case_id]
-                if outcome.get("error_field"):
-                    field = outcome["error_field"]
-                    outcome["error"] = outcome["error"].replace(f"invalid {field}:", f"invalid {key_path(case, field)}:", 1)
-                record = store.write_case(case, outcome)
-                computed += 1
-                if record["status"] != OK:
-                    n_failed += 1
-                    bar.set_postfix(failed=n_failed, refresh=False)
-                bar.update(1)
-                if time.monotonic() - last_sync > SYNC_SECONDS:
-                    store.sync()
-                    last_sync = time.monotonic()
-        finally:
-            seconds = time.perf_counter() - t0
-            bar.close()
+    computed = 0
+    t0 = time.perf_counter()
+    last_sync = time.monotonic()
+    bar = tqdm(total=len(cases), initial=skipped, unit="case", desc=sweep.name, file=sys.stderr,
+               disable=not progress, dynamic_ncols=True, smoothing=0.05)
+    try:
+        n_failed = sum(1 for r in done.values() if r["status"] != OK) if not retry_failed else 0
+        for t, outcome in executor.run(execute, tasks):
+            case = by_id[t.case_id]
+            if outcome.get("error_field"):
+                field = outcome["error_field"]
+                outcome["error"] = outcome["error"].replace(f"invalid {field}:", f"invalid {key_path(case, field)}:", 1)
+            record = store.write_case(case, outcome)
+            computed += 1
+            if record["status"] != OK:
+                n_failed += 1
+                bar.set_postfix(failed=n_failed, refresh=False)
+            bar.update(1)
+            if time.monotonic() - last_sync > SYNC_SECONDS:
+                store.sync()
+                last_sync = time.monotonic()
+    finally:
+        seconds = time.perf_counter() - t0
+        bar.close()
+        if own:
             executor.close()
-            counts = store.finalize()
-        failures = [{"case": i, "case_id": r["case_id"], "error": r.get("error", "")}
-                    for i, r in sorted(store.records.items()) if r["status"] != OK]
+        counts = store.finalize()
+    failures = [{"case": i, "case_id": r["case_id"], "error": r.get("error", "")}
+                for i, r in sorted(store.records.items()) if r["status"] != OK]
     return SweepSummary(str(out), len(cases), counts["ok"], counts["failed"], counts["pending"], computed, skipped,
-                        seconds, executor.name, failures)
+                    seconds, executor.name, failures)

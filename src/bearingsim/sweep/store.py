@@ -152,13 +152,13 @@ class SweepStore:
             Windows to cut; on a resume None means "as the store has".
         """
         path = Path(path)
-        if path.exists() and not path.is_dir():
-            raise InputError("--out", str(path), "a folder path for the Zarr dataset (a file is in the way)")
+        check_store_path(path)
+        made = _make_parents(path)
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise InputError("--out", str(path), f"a dataset in a folder that can be created ({os_reason(exc)})") from None
-        lock = _acquire_lock(path)
+            lock = _acquire_lock(path)
+        except BaseException:
+            _remove_empty(made)
+            raise
         try:
             # The lock is held: any temporary of this very store is a creation killed midway.
             # Matched exactly (a name such as '*' or '[ab]' must not match other stores' temps).
@@ -176,6 +176,7 @@ class SweepStore:
             return cls(path, sweep, cases, windowing, lock)
         except BaseException:
             _release_lock(lock)
+            _remove_empty(made)  # folders this open made for a store it could not create
             raise
 
     def close(self) -> None:
@@ -378,6 +379,72 @@ class SweepStore:
         return c
 
 
+#: Bytes the store's companions add to its name: the lock ".NAME.lock" and the creation's
+#: temporary ".NAME.tmp-PID" (a pid has at most 7 digits on Linux, pid_max <= 2**22).
+STORE_NAME_OVERHEAD = len(".") + len(".tmp-") + 7
+
+
+def check_store_path(path) -> None:
+    """Raise InputError (field ``--out``) unless a sweep store can be created or resumed at ``path``.
+
+    Checked before anything is created or any worker started: not a file, a name that leaves
+    room for the lock and temporary names, and the nearest existing folder above it writable
+    (probed with a temporary file, which catches a read-only file system and missing
+    permissions alike). Folders above the store that do not exist yet are created by
+    :meth:`SweepStore.open`.
+    """
+    import tempfile
+
+    from bearingsim._files import name_max
+
+    p = Path(path)
+    if not p.name or p.name in (".", ".."):
+        raise InputError("--out", str(path), "a folder path for the Zarr dataset, e.g. out.zarr")
+    if p.exists() and not p.is_dir():
+        raise InputError("--out", str(path), "a folder path for the Zarr dataset (a file is in the way)")
+    real = p.resolve()
+    folder = real.parent
+    while not folder.exists():
+        folder = folder.parent
+    if not folder.is_dir():
+        raise InputError("--out", str(path), f"a dataset in a folder ({folder} is a file)")
+    limit = name_max(folder) - STORE_NAME_OVERHEAD
+    if len(os.fsencode(real.name)) > limit:
+        raise InputError("--out", str(path), f"a name of at most {limit} bytes (the lock and temporary names "
+                         f"need {STORE_NAME_OVERHEAD} more than the file system's {limit + STORE_NAME_OVERHEAD})")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".bearingsim-probe.", dir=folder)
+    except OSError as exc:
+        raise InputError("--out", str(path), f"a dataset in a writable folder ({folder}: {os_reason(exc)})") from None
+    os.close(fd)
+    os.unlink(probe)
+
+
+def _make_parents(path: Path) -> list[Path]:
+    """Create the missing folders above ``path``; returns those created, deepest first."""
+    missing = []
+    folder = path.resolve().parent
+    while not folder.exists():
+        missing.append(folder)
+        folder = folder.parent
+    for f in reversed(missing):
+        try:
+            f.mkdir()
+        except FileExistsError:
+            pass
+        except OSError as exc:
+            _remove_empty(missing)
+            raise InputError("--out", str(path), f"a dataset in a folder that can be created ({os_reason(exc)})") from None
+    return missing
+
+
+def _remove_empty(folders: list[Path]) -> None:
+    """Remove the folders a failed open created (deepest first), if still empty."""
+    for f in folders:
+        with contextlib.suppress(OSError):
+            f.rmdir()
+
+
 def _lock_path(path: Path) -> Path:
     """The lock file of a store: named after its resolved path, so that every spelling of the
     same store (a symlink, ``a/../b``) takes the same lock."""
@@ -458,10 +525,14 @@ def _create(path: Path, sweep: Sweep, cases: tuple[Case, ...], windowing: Window
     tmp = path.parent / f".{path.name}.tmp-{os.getpid()}"
     if tmp.exists():
         shutil.rmtree(tmp)
-    with _quiet():
-        ds.to_zarr(str(tmp), mode="w", consolidated=True, zarr_format=3,
-                   encoding={"case_record": {"chunks": (1,)}})
-    os.rename(tmp, path)
+    try:
+        with _quiet():
+            ds.to_zarr(str(tmp), mode="w", consolidated=True, zarr_format=3,
+                       encoding={"case_record": {"chunks": (1,)}})
+        os.rename(tmp, path)
+    except BaseException:  # a full disk or Ctrl-C midway: leave no half-made store behind
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
 
 
 def _check_resume(path: Path, sweep: Sweep, cases: tuple[Case, ...], windowing: Windowing | None):
