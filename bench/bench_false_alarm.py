@@ -1,9 +1,8 @@
 """How often `diagnose` calls a fault on a healthy machine: the calibration of its presence margin.
 
-Synthetic healthy records (no bearing fault, 10 s at 12 kHz): a structural resonance excited by
-white noise (1.5-4.5 kHz, damping ratio 2-10 %), amplitude-modulated by the shaft (unbalance,
-up to 30 %), shaft harmonics 1-5 and mains harmonics 1-3 of random amplitudes; shaft speeds
-20-30 Hz; the CWRU 6205 and 6203 and the MFPT bearing in turn. For each record, the largest
+Synthetic healthy records (``bearingsim.signal.synthetic.healthy_signal``: no bearing fault,
+10 s at 12 kHz; a structural resonance excited by white noise, shaft modulation and harmonics,
+mains harmonics); shaft speeds 20-30 Hz; the CWRU 6205 and 6203 and the MFPT bearing in turn. For each record, the largest
 excess over its surrogates of any fault of the bearing in any of the three routes (the
 diagnosis with margin 0). The presence margin ``bearingsim.evidence.MIN_EXCESS`` is the excess
 that about 5 % of healthy records reach: a false alarm on one record in twenty.
@@ -19,30 +18,15 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import scipy.signal
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from bearingsim.catalog import get_bearing  # noqa: E402
 from bearingsim.diagnose import diagnose  # noqa: E402
+from bearingsim.signal.synthetic import healthy_signal  # noqa: E402
 
 FS = 12_000.0
 BEARINGS = ("skf-6205-2rs-jem", "skf-6203-2rs-jem", "mfpt-nice")
-
-
-def healthy_record(rng: np.random.Generator, fr: float) -> np.ndarray:
-    """One synthetic healthy record (module docstring)."""
-    n = int(10 * FS)
-    t = np.arange(n) / FS
-    w = 2 * np.pi * rng.uniform(1500, 4500) / FS
-    r = np.exp(-rng.uniform(0.02, 0.1) * w)
-    x = scipy.signal.lfilter([1], [1, -2 * r * np.cos(w), r * r], rng.standard_normal(n))
-    x = x / x.std() * (1 + rng.uniform(0, 0.3) * np.cos(2 * np.pi * fr * t + rng.uniform(0, 6)))
-    for k in range(1, 6):
-        x += rng.uniform(0, 0.5) / k * np.cos(2 * np.pi * k * fr * t + rng.uniform(0, 6))
-    for k in (1, 2, 3):
-        x += rng.uniform(0, 0.2) * np.cos(2 * np.pi * 60 * k * t + rng.uniform(0, 6))
-    return x
 
 
 def largest_excess(x, bearing, fr) -> float:
@@ -59,7 +43,8 @@ def main() -> None:
     ex = []
     for i in range(args.n):
         fr = rng.uniform(20, 30)
-        ex.append(largest_excess(healthy_record(rng, fr), get_bearing(BEARINGS[i % 3]), fr))
+        x = healthy_signal(fs=FS, duration=10.0, shaft_hz=fr, seed=int(rng.integers(2**32)))
+        ex.append(largest_excess(x, get_bearing(BEARINGS[i % 3]), fr))
     ex = np.array(ex)
     q = np.percentile(ex, [50, 90, 95, 99])
     print(f"{args.n} synthetic healthy records: largest excess quantiles 50/90/95/99 % = "

@@ -52,10 +52,11 @@ SIDEBAND_WEIGHT = 0.5
 MATCH_BINS = 1.5
 #: Smallest excess of a present source over its best surrogate, in log10 units (the lines it
 #: explains are 10^6 times less likely as noise than the best chance comb's). Derived from a
-#: false-alarm probability, not from records: on 120 synthetic healthy records (coloured noise,
-#: shaft modulation and harmonics, mains lines; three bearings; `bench/bench_false_alarm.py
-#: --seed 1`) the largest excess of any fault in any of the three routes reached 6 in 5.0 % of
-#: them (1.7 % at 7, 6.7 % at 5): a healthy machine is called faulty about once in 20 records.
+#: false-alarm probability, not from records: on synthetic healthy records (coloured noise,
+#: shaft modulation and harmonics, mains lines; three bearings; `bench/bench_false_alarm.py`)
+#: the largest excess of any fault in any of the three routes reached 6 in 2.5 % and 1.7 % of
+#: two draws of 120 (seeds 1, 2; 5.0 % and 5.8 % in two earlier draws): a healthy machine is
+#: called faulty in at most about one record in twenty. A margin of 4 gives 6.7-8.3 %.
 MIN_EXCESS = 6.0
 FAULTS = ("outer", "inner", "ball")
 

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import scipy.signal
 
 from bearingsim.catalog import get_bearing
 from bearingsim.diagnose import diagnose
@@ -13,7 +12,7 @@ from bearingsim.kinematics import characteristic_frequencies
 from bearingsim.peaks import label_peaks, max_sideband_order
 from bearingsim.signal import amplitude_spectrum, envelope_spectrum
 from bearingsim.signal.prewhiten import ar_residual, cepstrum_prewhiten
-from bearingsim.signal.synthetic import fault_signal
+from bearingsim.signal.synthetic import fault_signal, healthy_signal
 
 B6205 = get_bearing("skf-6205-2rs-jem")
 B6203 = get_bearing("skf-6203-2rs-jem")
@@ -76,28 +75,12 @@ def test_another_bearing_on_the_shaft_is_reported_as_its_own():
     assert any("other bearing skf-6205-2rs-jem: outer" in r for r in d.reasons)
 
 
-def _healthy(seed: int, fr: float) -> np.ndarray:
-    """Coloured noise with shaft modulation and harmonics and mains lines (no bearing fault)."""
-    rng = np.random.default_rng(seed)
-    n = int(10 * FS)
-    t = np.arange(n) / FS
-    w = 2 * np.pi * rng.uniform(1500, 4500) / FS
-    r = np.exp(-rng.uniform(0.02, 0.1) * w)
-    x = scipy.signal.lfilter([1], [1, -2 * r * np.cos(w), r * r], rng.standard_normal(n))
-    x = x / x.std() * (1 + rng.uniform(0, 0.3) * np.cos(2 * np.pi * fr * t))
-    for k in range(1, 6):
-        x += rng.uniform(0, 0.5) / k * np.cos(2 * np.pi * k * fr * t + rng.uniform(0, 6))
-    for k in (1, 2, 3):
-        x += rng.uniform(0, 0.2) * np.cos(2 * np.pi * 60 * k * t + rng.uniform(0, 6))
-    return x
-
-
 def test_false_alarms_on_healthy_signals_stay_near_the_calibrated_rate():
-    # MIN_EXCESS was set so that ~5 % of synthetic healthy records get a fault call
-    # (bench/bench_false_alarm.py, 120 records). These 16 are other seeds: at 5 % the chance
-    # of 4 or more false calls is 0.7 %.
-    calls = [diagnose(_healthy(1000 + i, 22.0 + i * 0.5), FS, (B6205, B6203)[i % 2], shaft_hz=22.0 + i * 0.5,
-                      line_hz=60.0).diagnosis for i in range(16)]
+    # MIN_EXCESS was set so that at most ~5 % of synthetic healthy records get a fault call
+    # (bench/bench_false_alarm.py: 1.7-5.8 % in four draws of 120). These 16 are other seeds:
+    # at 5 % the chance of 4 or more false calls is 0.7 %.
+    calls = [diagnose(healthy_signal(fs=FS, duration=10.0, shaft_hz=22.0 + i * 0.5, seed=1000 + i), FS,
+                      (B6205, B6203)[i % 2], shaft_hz=22.0 + i * 0.5, line_hz=60.0).diagnosis for i in range(16)]
     assert sum(c != "none" for c in calls) <= 3, calls
     assert MIN_EXCESS == 6.0
 

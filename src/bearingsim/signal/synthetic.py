@@ -114,3 +114,42 @@ def fault_signal(*, fs: float, duration: float, fault_hz: float, resonance_hz: f
     for f, a in tones:
         x = x + a * np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi))
     return SyntheticFault(x, fault, float(fs), times, float(snr_db))
+
+
+def healthy_signal(*, fs: float, duration: float, shaft_hz: float, line_hz: float = 60.0,
+                   seed: int = 0) -> np.ndarray:
+    """A healthy machine: no bearing fault, everything else a measured signal has [-].
+
+    A structural resonance (1.5-4.5 kHz, damping ratio 2-10 %) excited by white noise, amplitude-
+    modulated by the shaft (unbalance, depth up to 30 %), shaft harmonics 1-5 and mains harmonics
+    1-3 of random amplitudes (unit rms before the lines are added). The null case against which
+    ``diagnose``'s false-alarm rate is measured (bench/bench_false_alarm.py).
+
+    Parameters
+    ----------
+    fs : float
+        Sampling rate [Hz].
+    duration : float
+        Record length [s].
+    shaft_hz : float
+        Shaft speed [Hz].
+    line_hz : float
+        Mains frequency [Hz].
+    seed : int
+        Random seed (resonance, depths, amplitudes, phases, noise).
+    """
+    for name, v in (("fs", fs), ("duration", duration), ("shaft_hz", shaft_hz), ("line_hz", line_hz)):
+        if not (np.isfinite(v) and v > 0):
+            raise InputError(name, v, "a positive number")
+    rng = np.random.default_rng(seed)
+    n = int(round(duration * fs))
+    t = np.arange(n) / fs
+    w = 2 * np.pi * min(rng.uniform(1500, 4500), 0.4 * fs) / fs
+    r = np.exp(-rng.uniform(0.02, 0.1) * w)
+    x = scipy.signal.lfilter([1.0], [1.0, -2 * r * np.cos(w), r * r], rng.standard_normal(n))
+    x = x / x.std() * (1 + rng.uniform(0, 0.3) * np.cos(2 * np.pi * shaft_hz * t + rng.uniform(0, 2 * np.pi)))
+    for k in range(1, 6):
+        x += rng.uniform(0, 0.5) / k * np.cos(2 * np.pi * k * shaft_hz * t + rng.uniform(0, 2 * np.pi))
+    for k in (1, 2, 3):
+        x += rng.uniform(0, 0.2) * np.cos(2 * np.pi * k * line_hz * t + rng.uniform(0, 2 * np.pi))
+    return x
