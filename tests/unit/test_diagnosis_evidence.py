@@ -123,3 +123,14 @@ def test_csv_reads_the_same_default_channel_as_netcdf(tmp_path):
     s = read_signal(p)
     assert s.channel == "acceleration_y" and s.metadata["column_default"]
     assert read_signal(p, column="acceleration_x").metadata["column_default"] is False
+
+
+def test_healthy_signal_is_reproducible_and_carries_the_shaft_lines():
+    a = healthy_signal(fs=FS, duration=2.0, shaft_hz=25.0, seed=5)
+    assert np.array_equal(a, healthy_signal(fs=FS, duration=2.0, shaft_hz=25.0, seed=5))
+    assert not np.array_equal(a, healthy_signal(fs=FS, duration=2.0, shaft_hz=25.0, seed=6))
+    spec = amplitude_spectrum(a, FS)
+    near = (spec.freq > 20) & (spec.freq < 30)
+    assert abs(spec.freq[near][np.argmax(spec.amplitude[near])] - 25.0) <= spec.resolution
+    with pytest.raises(InputError, match="shaft_hz"):
+        healthy_signal(fs=FS, duration=1.0, shaft_hz=0.0)
