@@ -24,7 +24,8 @@ def sweep(
     """Run a parameter sweep (grid and/or Latin hypercube) into one labelled Zarr dataset.
 
     Exit status: 0 if every case is ok, 1 if some failed (recorded in the dataset), 2 for bad
-    input. Finished cases are never recomputed: rerun the same command to resume.
+    input or a Dask scheduler lost mid-run (its cases in flight stay pending), 130 interrupted.
+    Finished cases are never recomputed: rerun the same command to resume.
     """
     from bearingsim.errors import InputError
     from bearingsim.sweep import Windowing, expand, load_sweep, run_sweep

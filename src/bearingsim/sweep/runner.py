@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures as cf
+import contextlib
 import math
 import multiprocessing
 import os
@@ -269,6 +270,24 @@ class LocalPool:
             self._pool = None
 
 
+def _silence_distributed() -> None:
+    """Mute the driver's distributed loggers (each has its own level, so set them all)."""
+    import logging
+
+    names = [n for n in logging.root.manager.loggerDict if n == "distributed" or n.startswith("distributed.")]
+    for name in names + ["distributed"]:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+
+
+class ClusterLost(BearingsimError):
+    """The connection to the Dask scheduler was lost mid-sweep (cases in flight stay pending)."""
+
+
+#: Seconds given to a Dask client to close [s]: a live scheduler acknowledges at once; a lost
+#: one is not waited for (the cases it held are pending anyway).
+CLOSE_SECONDS = 5.0
+
+
 class DaskCluster:
     """Submit cases to an existing Dask distributed scheduler (``dask.distributed.Client``).
 
@@ -288,6 +307,7 @@ class DaskCluster:
         except ImportError as exc:  # pragma: no cover - distributed is a dependency
             raise InputError("--scheduler", address, "an installed dask.distributed") from exc
         check_scheduler_address(address)
+        self.address = address
         self.name = f"dask:{address}"
         try:
             self.client = Client(address, timeout=f"{timeout}s")
@@ -307,10 +327,32 @@ class DaskCluster:
             raise BearingsimError(f"Dask workers run another bearingsim version than this driver "
                                   f"({bearingsim.__version__}): {wrong}")
 
-    def run(self, execute: Execute, tasks: list[CaseInputs]) -> Iterator[tuple[CaseInputs, Outcome]]:
-        from distributed import as_completed
+    def _lost(self, exc: BaseException) -> ClusterLost:
+        _silence_distributed()  # its reconnect attempts would log tracebacks before our one line
+        return ClusterLost(f"lost the connection to the Dask scheduler at {self.address} "
+                           f"({type(exc).__name__}: {' '.join(str(exc).split())[:200]})")
 
-        n_threads = sum(self.client.nthreads().values()) or 1
+    def run(self, execute: Execute, tasks: list[CaseInputs]) -> Iterator[tuple[CaseInputs, Outcome]]:
+        """Yield (task, outcome) in completion order.
+
+        A case the cluster fails (``KilledWorker``: its workers died running it) is a failed
+        case. A lost connection to the scheduler is not the cases' fault: every case in flight
+        is cancelled by distributed, and :class:`ClusterLost` is raised instead of recording
+        them, so that they stay pending and a plain resume runs them.
+        """
+        from concurrent.futures import CancelledError
+
+        from distributed import as_completed
+        from distributed.client import ClosedClientError
+
+        # What distributed raises for a future when the scheduler connection is gone:
+        # FutureCancelledError (a CancelledError, reason "scheduler-connection-lost"),
+        # ClosedClientError once the client gave up, CommClosedError (an OSError) mid-call.
+        connection_errors = (CancelledError, ClosedClientError, OSError, TimeoutError)
+        try:
+            n_threads = sum(self.client.nthreads().values()) or 1
+        except connection_errors as exc:
+            raise self._lost(exc) from None
         queue = list(reversed(tasks))
         token = uuid.uuid4().hex[:8]
         by_key: dict[str, CaseInputs] = {}
@@ -321,20 +363,36 @@ class DaskCluster:
             by_key[fut.key] = t
             return fut
 
-        ac = as_completed([submit() for _ in range(min(len(queue), 2 * n_threads))])
-        for fut in ac:
-            t = by_key.pop(fut.key)
-            try:
-                outcome = fut.result()
-            except Exception as exc:  # noqa: BLE001 - KilledWorker, lost connection, ...
-                outcome = _infrastructure_failure(t, exc)
-            fut.release()
-            if queue:
-                ac.add(submit())
-            yield t, outcome
+        try:
+            ac = as_completed([submit() for _ in range(min(len(queue), 2 * n_threads))])
+            for fut in ac:
+                t = by_key.pop(fut.key)
+                try:
+                    outcome = fut.result()
+                except connection_errors:
+                    raise
+                except Exception as exc:  # noqa: BLE001 - KilledWorker, an unpicklable result, ...
+                    outcome = _infrastructure_failure(t, exc)
+                try:  # keep the cluster fed while this outcome is written
+                    if self.client.status != "running":  # reconnecting: the scheduler is gone
+                        raise ClosedClientError(f"client {self.client.status}")
+                    fut.release()
+                    if queue:
+                        ac.add(submit())
+                except connection_errors as exc:
+                    yield t, outcome  # this case did finish: keep it
+                    raise self._lost(exc) from None
+                yield t, outcome
+        except connection_errors as exc:
+            raise self._lost(exc) from None
 
     def close(self) -> None:
-        self.client.close()
+        # Bounded: with the scheduler gone, distributed would keep trying to reconnect; and
+        # quiet: cancelling that attempt logs a traceback, and nothing distributed says once
+        # we are done with it is news (our own line reports the outcome).
+        _silence_distributed()
+        with contextlib.suppress(Exception):
+            self.client.close(timeout=CLOSE_SECONDS)
 
 
 def default_workers() -> int:
@@ -525,28 +583,35 @@ def _run_open(store, sweep, cases, out, executor, workers, scheduler, progress, 
     last_sync = time.monotonic()
     bar = tqdm(total=len(cases), initial=skipped, unit="case", desc=sweep.name, file=sys.stderr,
                disable=not progress, dynamic_ncols=True, smoothing=0.05)
+    lost = None
     try:
         n_failed = sum(1 for r in done.values() if r["status"] != OK) if not retry_failed else 0
-        for t, outcome in executor.run(execute, tasks):
-            case = by_id[t.case_id]
-            if outcome.get("error_field"):
-                field = outcome["error_field"]
-                outcome["error"] = outcome["error"].replace(f"invalid {field}:", f"invalid {key_path(case, field)}:", 1)
-            record = store.write_case(case, outcome)
-            computed += 1
-            if record["status"] != OK:
-                n_failed += 1
-                bar.set_postfix(failed=n_failed, refresh=False)
-            bar.update(1)
-            if time.monotonic() - last_sync > SYNC_SECONDS:
-                store.sync()
-                last_sync = time.monotonic()
+        try:
+            for t, outcome in executor.run(execute, tasks):
+                case = by_id[t.case_id]
+                if outcome.get("error_field"):
+                    field = outcome["error_field"]
+                    outcome["error"] = outcome["error"].replace(f"invalid {field}:", f"invalid {key_path(case, field)}:", 1)
+                record = store.write_case(case, outcome)
+                computed += 1
+                if record["status"] != OK:
+                    n_failed += 1
+                    bar.set_postfix(failed=n_failed, refresh=False)
+                bar.update(1)
+                if time.monotonic() - last_sync > SYNC_SECONDS:
+                    store.sync()
+                    last_sync = time.monotonic()
+        except ClusterLost as exc:  # the cases in flight have no record: they stay pending
+            lost = exc
     finally:
         seconds = time.perf_counter() - t0
         bar.close()
         if own:
             executor.close()
         counts = store.finalize()
+    if lost is not None:
+        raise ClusterLost(f"{lost}; {counts['ok']} cases ok, {counts['failed']} failed, {counts['pending']} left "
+                          f"pending in {out}: rerun the same command to resume")
     failures = [{"case": i, "case_id": r["case_id"], "error": r.get("error", "")}
                 for i, r in sorted(store.records.items()) if r["status"] != OK]
     return SweepSummary(str(out), len(cases), counts["ok"], counts["failed"], counts["pending"], computed, skipped,
