@@ -12,7 +12,9 @@ and the seconds per record of each (one core). ``--sensitivity`` also scores the
 other settings of its two thresholds, per split (fan end vs MFPT + drive end), to show that the
 chosen values were not picked on the records (docs/analysis.md).
 
-Run: ``PYTHONPATH=src python bench/bench_diagnosis.py [--sensitivity] [--json]``.
+``--no-speed`` runs it again without the stored speeds (estimated from each spectrum).
+
+Run: ``PYTHONPATH=src python bench/bench_diagnosis.py [--sensitivity] [--no-speed] [--json]``.
 """
 
 from __future__ import annotations
@@ -64,7 +66,7 @@ def score(rows: list[dict], key: str) -> dict:
             "s_per_record": sum(r[key + "_s"] for r in rows) / max(1, len(rows))}
 
 
-def run(recs, **kw) -> list[dict]:
+def run(recs, blind: bool = False, **kw) -> list[dict]:
     rows = []
     for rec in recs:
         sig = read(rec)
@@ -75,12 +77,13 @@ def run(recs, **kw) -> list[dict]:
         row["plain_s"] = time.process_time() - t0
         others = {rec["other"]: get_bearing(rec["other"])} if rec["other"] else None
         t0 = time.process_time()
-        d = diagnose(sig.samples, sig.fs, brg, shaft_hz=sig.shaft_hz, shaft_source="file", line_hz=60.0,
-                     other_bearings=others, **kw)
+        d = diagnose(sig.samples, sig.fs, brg, shaft_hz=None if blind else sig.shaft_hz, shaft_source="file",
+                     line_hz=60.0, other_bearings=others, **kw)
         row["bearingsim_s"] = time.process_time() - t0
         row["bearingsim"] = d.diagnosis
         row["route"] = d.route
         row["confidence"] = d.confidence
+        row["speed_error"] = d.shaft_hz / sig.shaft_hz - 1
         rows.append(row)
     return rows
 
@@ -99,6 +102,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sensitivity", action="store_true", help="also other threshold settings, per split")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--no-speed", action="store_true", help="also without the stored speed (estimated)")
     args = ap.parse_args()
     try:
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
@@ -114,6 +118,16 @@ def main() -> None:
     print("\nper record: " + ", ".join(f"{r['name']}:{r['bearingsim']}" + ("" if r["bearingsim"] == r["fault"] else "(x)")
                                       for r in rows))
     out = {"scores": scores, "rows": rows}
+    if args.no_speed:
+        blind = run(recs, blind=True)
+        scores_b = {"bearingsim, speed estimated": score(blind, "bearingsim")}
+        print("\nwithout the stored speed (estimated from the spectrum):\n")
+        print(table(scores_b))
+        off = [(r["name"], f"{r['speed_error']:+.2%}") for r in blind if abs(r["speed_error"]) >= 0.005]
+        print(f"speed estimates more than 0.5 % from the stored speed: {len(off)} of {len(blind)} {off}")
+        changed = [r["name"] for r, b in zip(rows, blind) if r["bearingsim"] != b["bearingsim"]]
+        print(f"diagnosis different from the stored-speed run: {changed or 'none'}")
+        out["no_speed"] = {"scores": scores_b, "rows": blind}
     if args.sensitivity:
         print("\nsensitivity (fan end | MFPT + drive end): Y right, P/N right, wrong type | MFPT right, DE")
         sens = {}

@@ -3,8 +3,9 @@
 One method for every record, no per-record or per-data-set thresholds (docs/analysis.md):
 
 1. **Shaft speed**: given, stored in the file, or estimated from the spectrum
-   (:func:`bearingsim.signal.estimate_shaft_speed`); a given speed is checked against the
-   spectrum and a disagreement is a warning.
+   (:func:`bearingsim.signal.speed.estimate_shaft_speed_blind`, which also asks whether the
+   strongest comb is a shaft harmonic or one of the bearing's lines); a given speed is checked
+   against the spectrum and a disagreement is a warning.
 2. **Three routes** to a squared envelope spectrum, Smith & Randall's (MSSP 64-65 (2015)
    100-131, Sect. 3): ``drs`` - discrete/random separation by linear prediction
    (:func:`~bearingsim.signal.prewhiten.ar_residual`), then the fast kurtogram's band (Antoni
@@ -16,10 +17,11 @@ One method for every record, no per-record or per-data-set thresholds (docs/anal
    sidebands of any order its modulation explains) beats 42 surrogate combs by a margin set by
    a measured false-alarm probability.
 4. **Decision**: the strongest fault of the bearing present in a route that removed the
-   discrete part of the signal (``drs``, ``cpw``); only when neither shows one, the raw route's.
-   The raw envelope also carries the modulation of discrete components (gears, electrical,
-   looseness), which can imitate a fault comb; a real bearing fault is random-impulsive and
-   survives the separation. ``none`` when no route shows a fault of the bearing.
+   discrete part of the signal (``drs``, ``cpw``). The raw envelope also carries the modulation
+   of discrete components (gears, electrical, looseness), which can imitate a fault comb; a
+   real bearing fault is random-impulsive and survives the separation, so a fault seen in the
+   raw route alone is reported (reasons) but not called. ``none`` when no cleaned route shows a
+   fault of the bearing.
 5. **Confidence** of a fault: E / (E + max(E_min, C)), E its excess over the surrogates, E_min the
    presence margin, C the excess of the strongest source present that the fault does not
    explain (shaft harmonics belong to an inner-race fault, which the shaft turns through the
@@ -45,11 +47,11 @@ from bearingsim.signal.envelope import EnvelopeSpectrum, default_min_bandwidth, 
 from bearingsim.signal.kurtogram import KurtogramBand, fast_kurtogram
 from bearingsim.signal.prewhiten import ar_residual, cepstrum_prewhiten
 from bearingsim.signal.spectrum import _check_signal, amplitude_spectrum
-from bearingsim.signal.speed import SpeedEstimate, estimate_shaft_speed
+from bearingsim.signal.speed import SpeedEstimate, estimate_shaft_speed, estimate_shaft_speed_blind
 
 #: The routes, most discrete content removed first, with their display names.
 ROUTES = {"drs": "AR residual, kurtogram band", "cpw": "cepstrum pre-whitened", "raw": "raw signal"}
-#: Routes whose evidence decides before the raw route's (module docstring, step 4).
+#: Routes whose evidence decides (module docstring, step 4); the raw route is reported only.
 CLEANED = ("drs", "cpw")
 CARRIER = {"outer": "bpfo", "inner": "bpfi", "ball": "bsf"}
 #: Sources a fault's lines include besides its own comb (module docstring, step 5).
@@ -387,17 +389,15 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
     raw = amplitude_spectrum(x, fs)
     speed, scale_confirmed = None, False
     if shaft_hz is None:
-        speed = estimate_shaft_speed(spectrum=raw, nominal_hz=nominal_hz, line_hz=line_hz)
+        if nominal_hz is None:
+            speed = estimate_shaft_speed_blind(spectrum=raw, bearing=bearing, line_hz=line_hz)
+        else:
+            speed = estimate_shaft_speed(spectrum=raw, nominal_hz=nominal_hz, line_hz=line_hz)
         scale_confirmed = 1 in speed.harmonics
         shaft_hz, shaft_source = speed.shaft_hz, "estimated"
         if len(speed.harmonics) < 2:
             warnings.append(f"shaft speed estimate {speed.shaft_hz:.3f} Hz rests on {len(speed.harmonics)} "
-                            "harmonic(s); give the speed if known")
-        if nominal_hz is None:
-            # docs/analysis.md, "Known limits of the method": without a nominal speed the search
-            # over 5-100 Hz can lock on a fraction or a multiple of the shaft speed
-            warnings.append(f"speed estimated at {speed.rpm:.0f} rpm from the spectrum alone, without a nominal "
-                            "speed: it can be a fraction or a multiple of the true one; give --rpm")
+                            "harmonic(s): uncertain, give the speed if known")
     else:
         if not (np.isfinite(shaft_hz) and shaft_hz > 0):
             raise InputError("rpm", shaft_hz, "a positive shaft speed")
@@ -445,7 +445,7 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
                  for ev in found[route][2].values() if ev.present and ev.source.fault and not ev.source.bearing]
         return max(cands) if cands else None
 
-    decided = best_in(CLEANED) or best_in(("raw",))
+    decided = best_in(CLEANED)
     views = []
     for name, (env, peaks, srcs) in found.items():
         ev = {}
@@ -470,13 +470,15 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
     reasons = [f"decided by the {ROUTES[route]} envelope" + (
         f" ({chosen.envelope.band[0]:.0f}-{chosen.envelope.band[1]:.0f} Hz, AR order {ar_order})"
         if route == "drs" else "") if route else
-        "no route shows a fault comb beating its surrogates by the margin"]
+        "no route that removed the discrete part of the signal (drs, cpw) shows a fault comb beating "
+        "its surrogates by the margin"]
     reasons += [_describe(chosen.evidence[f], min_excess) for f in FAULTS]
     for v in views:
-        if v.name == chosen.name:
-            continue
         for s in v.present():
-            if s.source.fault != answer:
+            if v.name == "raw" and s.source.fault != answer:
+                reasons.append(f"the raw-signal envelope shows {s.source.fault} (excess {s.excess:.1f}), not called: "
+                               "no cleaned route confirms it (the modulation of discrete components can imitate it)")
+            elif v.name != chosen.name and s.source.fault != answer:
                 reasons.append(f"the {v.label} envelope also shows {s.source.fault} (excess {s.excess:.1f})")
     others_present: dict = {}
     for v in views:

@@ -26,7 +26,8 @@ One method for every record (docs/analysis.md, "Diagnosis"):
    is the excess over the best surrogate.
    Nothing is tuned to records: the thresholds are a false-alarm probability and the physics of
    the comb.
-4. **Explaining away.** Shaft and mains harmonics (exact multiples) and every fault of every
+4. **Explaining away.** Shaft and mains harmonics (multiples of a fundamental known to
+   EXACT_TOLERANCE) and every fault of every
    bearing on the shaft compete for the peaks: sources are taken strongest first, and each
    claims its lines before the next is scored again on the lines left.
 """
@@ -58,6 +59,11 @@ MATCH_BINS = 1.5
 #: two draws of 120 (seeds 1, 2; 5.0 % and 5.8 % in two earlier draws): a healthy machine is
 #: called faulty in at most about one record in twenty. A margin of 4 gives 6.7-8.3 %.
 MIN_EXCESS = 6.0
+#: How well the fundamental of an exact comb (shaft, mains) is known: 0.1 %. A tachometer
+#: reading to 1 rpm at 1800 rpm is 0.06 %, and 0.1 % of the 30th shaft harmonic is already 3 bins
+#: of a 10 s record: assumed exact, the comb would miss its own high harmonics and leave them to
+#: a fault comb that can slip onto them (BPFO of the 6203 = 3.053 fr is 1.7 % from 3 fr).
+EXACT_TOLERANCE = 1e-3
 FAULTS = ("outer", "inner", "ball")
 
 
@@ -139,7 +145,8 @@ class Comb:
 @dataclass(frozen=True)
 class Source:
     """A physical source of envelope lines: a fault of a bearing (its combs), or exact
-    harmonics of the shaft or the mains (``exact``: no slip, no surrogate test)."""
+    harmonics of the shaft or the mains (``exact``: no slip beyond EXACT_TOLERANCE, no
+    surrogate test)."""
 
     name: str
     fault: str | None
@@ -250,17 +257,16 @@ def comb_scores(peaks: PeakSet, comb: Comb, f_max: float, free: np.ndarray, *, t
     if k_top < 1 or peaks.size == 0:
         return np.zeros(n_s), empty
     ks = np.arange(1, k_top + 1)
-    # slip proposals per scale: (scale index, slip)
-    if exact:
-        rows, slips = np.arange(n_s), np.zeros(n_s)
-    else:
-        f = peaks.freq[free]
-        k = np.rint(f[None, :] / f0[:, None])
-        s = f[None, :] / (np.maximum(k, 1) * f0[:, None]) - 1.0
-        ok = (k >= 1) & (k <= k_cap[:, None]) & (np.abs(s) <= tolerance)
-        r_i, _ = np.nonzero(ok)
-        rows = np.r_[np.arange(n_s), r_i]
-        slips = np.r_[np.zeros(n_s), s[ok]]
+    # slip proposals per scale: (scale index, slip); an exact comb's fundamental moves only by
+    # the accuracy it is known to
+    tolerance = EXACT_TOLERANCE if exact else tolerance
+    f = peaks.freq[free]
+    k = np.rint(f[None, :] / f0[:, None])
+    s = f[None, :] / (np.maximum(k, 1) * f0[:, None]) - 1.0
+    ok = (k >= 1) & (k <= k_cap[:, None]) & (np.abs(s) <= tolerance)
+    r_i, _ = np.nonzero(ok)
+    rows = np.r_[np.arange(n_s), r_i]
+    slips = np.r_[np.zeros(n_s), s[ok]]
     pos = (1.0 + slips)[:, None] * f0[rows][:, None] * ks[None, :]
     idx = peaks.match(pos, free)
     idx[ks[None, :] > k_cap[rows][:, None]] = -1

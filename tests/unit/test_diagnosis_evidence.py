@@ -134,3 +134,41 @@ def test_healthy_signal_is_reproducible_and_carries_the_shaft_lines():
     assert abs(spec.freq[near][np.argmax(spec.amplitude[near])] - 25.0) <= spec.resolution
     with pytest.raises(InputError, match="shaft_hz"):
         healthy_signal(fs=FS, duration=1.0, shaft_hz=0.0)
+
+
+@pytest.mark.parametrize("fr, line", [(50.0, 50.0), (60.0, 60.0), (29.95, 60.0)])
+def test_a_shaft_at_the_mains_frequency_gives_no_false_speed_warning(fr, line):
+    cf = characteristic_frequencies(B6205, fr)
+    x = fault_signal(fs=FS, duration=10.0, fault_hz=cf.bpfo_hz, resonance_hz=3000.0, snr_db=-6.0,
+                     tones=((fr, 1.0), (2 * fr, 0.5), (3 * fr, 0.3)), seed=1).samples
+    d = diagnose(x, FS, B6205, shaft_hz=fr, line_hz=line)
+    assert d.diagnosis == "outer" and not d.warnings, d.warnings
+    assert d.frequency_scale_confirmed
+
+
+def test_speed_without_a_tachometer_from_a_wav_copy(tmp_path, data_dir):
+    # issue 11: CWRU 130 saved as WAV was estimated at 3229 rpm (true 1796) and diagnosed none
+    import scipy.io.wavfile
+
+    s = read_signal(data_dir / "cwru/130.mat", fs=12_000)
+    p = tmp_path / "130.wav"
+    scipy.io.wavfile.write(p, 12_000, s.samples.astype(np.float32))
+    w = read_signal(p)
+    assert w.shaft_hz is None
+    d = diagnose(w.samples, w.fs, B6205, line_hz=60.0)
+    assert d.shaft_source == "estimated"
+    assert d.shaft_hz == pytest.approx(1796 / 60, rel=0.005)
+    assert d.diagnosis == "outer"
+
+
+def test_blind_speed_sees_through_a_fault_comb_and_the_cage():
+    # the strongest comb is the fault's (BPFO harmonics far above the shaft lines), and the
+    # 6205's FTF (0.398 fr) puts lines near 2/5 of the shaft speed: the shaft is still found
+    from bearingsim.signal.speed import estimate_shaft_speed_blind
+
+    fr = 27.3
+    cf = characteristic_frequencies(B6205, fr)
+    x = fault_signal(fs=FS, duration=10.0, fault_hz=cf.bpfo_hz, resonance_hz=3000.0, snr_db=0.0,
+                     tones=((fr, 0.3), (2 * fr, 0.2), (3 * fr, 0.1), (cf.ftf_hz, 0.1)), seed=3).samples
+    e = estimate_shaft_speed_blind(x, FS, bearing=B6205, line_hz=60.0)
+    assert e.shaft_hz == pytest.approx(fr, rel=0.005)

@@ -5,14 +5,15 @@
 - :func:`envelope_spectrum`, :func:`squared_envelope`, :func:`bandpass` - envelope analysis.
 - :func:`fast_kurtogram` - the band of maximum spectral kurtosis (Antoni 2007).
 - :func:`order_spectrum` - spectrum against shaft orders, after resampling to the shaft angle.
-- :func:`estimate_shaft_speed` - shaft speed from the spectrum (harmonic-sum search).
+- :func:`estimate_shaft_speed` - shaft speed from the spectrum near a nominal (harmonic sum);
+  :func:`estimate_shaft_speed_blind` without one (subharmonic summation, the comb's origin).
 """
 
 from bearingsim.signal.envelope import EnvelopeSpectrum, bandpass, envelope_spectrum, squared_envelope
 from bearingsim.signal.kurtogram import Kurtogram, KurtogramBand, fast_kurtogram
 from bearingsim.signal.order import OrderSpectrum, order_spectrum, resample_to_angle
 from bearingsim.signal.psd import PowerSpectralDensity, welch_psd
-from bearingsim.signal.speed import SpeedEstimate, estimate_shaft_speed
+from bearingsim.signal.speed import SpeedEstimate, estimate_shaft_speed, estimate_shaft_speed_blind
 from bearingsim.signal.spectrum import Spectrum, amplitude_spectrum
 
 __all__ = [
@@ -20,5 +21,5 @@ __all__ = [
     "EnvelopeSpectrum", "bandpass", "envelope_spectrum", "squared_envelope",
     "Kurtogram", "KurtogramBand", "fast_kurtogram",
     "OrderSpectrum", "order_spectrum", "resample_to_angle",
-    "SpeedEstimate", "estimate_shaft_speed",
+    "SpeedEstimate", "estimate_shaft_speed", "estimate_shaft_speed_blind",
 ]
