@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bearingsim import _interrupt
 from bearingsim._files import atomic_output, write_bytes_atomic
 from bearingsim.catalog import get_entry, list_bearings
 from bearingsim.defects import OuterRaceSpall
@@ -316,7 +317,11 @@ class SimulationResult:
         ds = self.to_xarray()
         # Serialised in memory, then written by Python: on a full disk HDF5's own writes fail in
         # its close path and crash the process (issue 15); from memory a full disk is one error.
-        write_bytes_atomic(path, ds.to_netcdf(engine="h5netcdf"))
+        # Ctrl-C is held during the serialisation: h5py closes its file in a weakref callback,
+        # which would swallow the KeyboardInterrupt and let the command exit 0 (issue 15).
+        with _interrupt.deferred():
+            data = ds.to_netcdf(engine="h5netcdf")
+        write_bytes_atomic(path, data)
         return path
 
 

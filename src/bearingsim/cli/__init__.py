@@ -5,6 +5,7 @@ stderr and exit status 2 (never a traceback)."""
 from __future__ import annotations
 
 import os
+import signal
 import sys
 import warnings
 
@@ -52,13 +53,24 @@ def main(argv: list[str] | None = None) -> None:
 
     Exit status: 0 success; 1 a command's own "some cases failed" status, or an internal error
     (a bug: one line, the traceback with BEARINGSIM_TRACEBACK=1); 2 bad input or an output that
-    cannot be written (disk full, read-only, name too long), also a usage error; 130 interrupted.
+    cannot be written (disk full, read-only, name too long), also a usage error; 130 interrupted
+    by SIGINT (Ctrl-C), 143 by SIGTERM (see :mod:`bearingsim._interrupt`: temporaries removed,
+    locks released, workers stopped; never 0 once a signal came).
     Library warnings are held back while the command runs and printed as one line each after
     it succeeds, so that nothing comes before an ``error:`` line.
     """
-    with warnings.catch_warnings(record=True) as caught:
+    from bearingsim import _interrupt
+
+    with warnings.catch_warnings(record=True) as caught, _interrupt.handlers():
         warnings.simplefilter("default")
         code = _run(argv)
+        # typer turns KeyboardInterrupt into a silent exit 130, and a library may swallow one:
+        # whatever happened on the way, a signal gives 128 + its number and one line.
+        signum = _interrupt.received()
+        if signum is not None:
+            if not _interrupt.reported():
+                typer.echo(f"interrupted ({signal.Signals(signum).name})", err=True)
+            code = 128 + signum
     if code in (0, 1, None):
         seen = set()
         for w in caught:
@@ -82,8 +94,7 @@ def _run(argv: list[str] | None) -> int:
     except (typer.Exit, SystemExit) as exc:
         code = getattr(exc, "exit_code", getattr(exc, "code", 0))
         return code if isinstance(code, int) else (0 if code is None else 1)
-    except (KeyboardInterrupt, typer.Abort):
-        typer.echo("aborted", err=True)
+    except (KeyboardInterrupt, typer.Abort):  # reported by main
         return 130
     except OSError as exc:  # a file we read or write: name it and say why
         typer.echo(f"error: {_one_line(_os_error_line(exc))}", err=True)

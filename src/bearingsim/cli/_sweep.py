@@ -62,9 +62,16 @@ def sweep(
     try:
         summary = run_sweep(spec, cases, out, workers=workers, scheduler=scheduler, windowing=windowing,
                             progress=not no_progress and not json_out, retry_failed=retry_failed)
-    except KeyboardInterrupt:
-        typer.echo("interrupted: finished cases are kept; rerun the same command to resume", err=True)
-        raise typer.Exit(130)
+    except KeyboardInterrupt as exc:  # SIGINT or SIGTERM (bearingsim._interrupt): 130 or 143
+        import signal
+
+        from bearingsim import _interrupt
+
+        signum = getattr(exc, "signum", signal.SIGINT)
+        typer.echo(f"interrupted ({signal.Signals(signum).name}): finished cases are kept; rerun the same "
+                   "command to resume", err=True)
+        _interrupt.reported(True)
+        raise typer.Exit(128 + signum)
     if json_out:
         emit_json(summary.as_dict())
     else:

@@ -8,9 +8,17 @@ every compiled kernel; forked workers inherit all of it. The warm-up is best-eff
 workers simply load the kernels on their first case.
 """
 
-import xarray  # noqa: F401  (SimulationResult.to_xarray imports it lazily)
+import signal
 
-import bearingsim.sweep.execute  # noqa: F401
+# Workers ignore Ctrl-C: it reaches the whole process group, and the driver stops them itself.
+# Set here, in the fork server before it forks anyone (it restores the dispositions it found
+# after this preload in every child), so that a worker interrupted before its pool initializer
+# (bearingsim.sweep.runner._die_with_driver) runs cannot print a traceback either.
+signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+import xarray  # noqa: E402,F401  (SimulationResult.to_xarray imports it lazily)
+
+import bearingsim.sweep.execute  # noqa: E402,F401
 
 
 def _warm_up() -> None:

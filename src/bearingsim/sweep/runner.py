@@ -116,7 +116,7 @@ class InProcess:
         for t in tasks:
             yield t, execute(t)
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
         pass
 
 
@@ -166,6 +166,9 @@ def _die_with_driver(driver_pid: int) -> None:
     import signal
     import threading
 
+    # Ctrl-C in a terminal reaches the whole process group: the driver handles it (and stops
+    # the workers); a worker's own KeyboardInterrupt would only print a traceback per worker.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     if sys.platform.startswith("linux"):
         try:
             import ctypes
@@ -264,8 +267,14 @@ class LocalPool:
             if broken:
                 pool = self._new_pool()
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        """Shut the pool down; ``abort`` (an interrupt): terminate the workers rather than wait
+        for the cases they are running (which may take minutes)."""
         if self._pool is not None:
+            if abort:
+                for proc in list(getattr(self._pool, "_processes", {}).values()):
+                    with contextlib.suppress(Exception):
+                        proc.terminate()
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
@@ -386,7 +395,7 @@ class DaskCluster:
         except connection_errors as exc:
             raise self._lost(exc) from None
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
         # Bounded: with the scheduler gone, distributed would keep trying to reconnect; and
         # quiet: cancelling that attempt logs a traceback, and nothing distributed says once
         # we are done with it is news (our own line reports the outcome).
@@ -558,6 +567,11 @@ def run_sweep(sweep: Sweep, cases: tuple[Case, ...], out: str | Path, *, workers
         with SweepStore.open(out, sweep, cases, windowing=windowing) as store:
             return _run_open(store, sweep, cases, out, executor, workers, scheduler, progress, retry_failed,
                              execute)
+    except KeyboardInterrupt:
+        if executor is not None:
+            executor.close(abort=True)
+            executor = None
+        raise
     finally:
         if executor is not None:
             executor.close()
@@ -584,6 +598,7 @@ def _run_open(store, sweep, cases, out, executor, workers, scheduler, progress, 
     bar = tqdm(total=len(cases), initial=skipped, unit="case", desc=sweep.name, file=sys.stderr,
                disable=not progress, dynamic_ncols=True, smoothing=0.05)
     lost = None
+    interrupted = False
     try:
         n_failed = sum(1 for r in done.values() if r["status"] != OK) if not retry_failed else 0
         try:
@@ -603,11 +618,14 @@ def _run_open(store, sweep, cases, out, executor, workers, scheduler, progress, 
                     last_sync = time.monotonic()
         except ClusterLost as exc:  # the cases in flight have no record: they stay pending
             lost = exc
+        except KeyboardInterrupt:  # SIGINT/SIGTERM: stop at once, the cases in flight stay pending
+            interrupted = True
+            raise
     finally:
         seconds = time.perf_counter() - t0
         bar.close()
         if own:
-            executor.close()
+            executor.close(abort=interrupted)
         counts = store.finalize()
     if lost is not None:
         raise ClusterLost(f"{lost}; {counts['ok']} cases ok, {counts['failed']} failed, {counts['pending']} left "

@@ -1,0 +1,82 @@
+"""Clean shutdown on SIGINT (Ctrl-C) and SIGTERM.
+
+The CLI installs :func:`handlers` for the length of a command: both signals raise
+:class:`Interrupted` (a ``KeyboardInterrupt``, so every ``finally`` and ``except
+KeyboardInterrupt`` runs: temporaries are removed, locks released, workers stopped), and the
+command exits with 128 + the signal number (130, 143). Python's default leaves SIGTERM
+uncaught: the process dies without any of that.
+
+A signal that arrives inside :func:`deferred` is held until the block ends. Code that runs
+finalizers (h5py closing a file from a weakref callback) would otherwise swallow the
+``KeyboardInterrupt`` ("Exception ignored in ...") and the command would go on and exit 0.
+Whatever happens, :func:`received` tells the CLI that a signal came, so that it never exits 0.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+
+
+class Interrupted(KeyboardInterrupt):
+    """A SIGINT or SIGTERM arrived; ``signum`` says which."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+_state = {"signum": None, "depth": 0, "raised": False, "reported": False}
+
+
+def received() -> int | None:
+    """The first signal received while :func:`handlers` were installed (None: none)."""
+    return _state["signum"]
+
+
+def reported(value: bool | None = None) -> bool:
+    """Whether the interrupt was already announced to the user (set it with ``value``), so
+    that a command's own "interrupted: ..." line is the only one."""
+    if value is not None:
+        _state["reported"] = value
+    return _state["reported"]
+
+
+def _handler(signum, frame):
+    if _state["signum"] is None:
+        _state["signum"] = signum
+    if _state["depth"] > 0 or _state["raised"]:
+        # Deferred; or already shutting down: a second Ctrl-C must not break the cleanup that
+        # the first one started (which is bounded: workers are terminated, not waited for).
+        return
+    _state["raised"] = True
+    raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def handlers():
+    """Install the SIGINT/SIGTERM handlers for the block (main thread only), then restore."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _state.update(signum=None, depth=0, raised=False, reported=False)
+    previous = {s: signal.signal(s, _handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)
+
+
+@contextlib.contextmanager
+def deferred():
+    """Hold SIGINT/SIGTERM during the block; raise :class:`Interrupted` at its end if one came."""
+    _state["depth"] += 1
+    try:
+        yield
+    finally:
+        _state["depth"] -= 1
+    if _state["depth"] == 0 and _state["signum"] is not None and not _state["raised"]:
+        _state["raised"] = True
+        raise Interrupted(_state["signum"])

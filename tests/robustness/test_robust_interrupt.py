@@ -1,0 +1,116 @@
+"""Clean shutdown on SIGINT and SIGTERM (issue 15, items 7 and 9): `simulate` and `sweep` in
+subprocesses end with one line, exit 130 (SIGINT) or 143 (SIGTERM), no traceback, no temporary
+file, no lock, and no worker process left 5 s later; Ctrl-C during the NetCDF write is not
+swallowed."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from test_robust_dask_lost import LONG
+from test_robust_sweep import SRC
+
+HELPER = Path(__file__).with_name("interrupt_helper.py")
+LONG_SIM = ["simulate", "--duration", "1000", "--discard", "0.01", "--fs", "2kHz", "--balls", "inertial"]
+
+
+def _start(tmp_path, mode, *args):
+    env = dict(os.environ, PYTHONPATH=str(SRC))
+    marker = tmp_path / "m"
+    proc = subprocess.Popen([sys.executable, str(HELPER), str(marker), mode, *map(str, args)], env=env,
+                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    return proc, marker
+
+
+def _wait_for(path: Path, proc, seconds: float = 120) -> None:
+    deadline = time.monotonic() + seconds
+    while not path.exists():
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, f"{path.name} not within {seconds} s"
+        time.sleep(0.05)
+
+
+def _finish(proc, seconds: float = 30):
+    try:
+        out, err = proc.communicate(timeout=seconds)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=10)
+    return out, err
+
+
+def _one_line(err: str, needle: str) -> None:
+    assert "Traceback" not in err and "Exception ignored" not in err, err[-3000:]
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], err[-3000:]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_during_simulate_leaves_nothing(tmp_path, sig):
+    proc, marker = _start(tmp_path, "plain", *LONG_SIM, "--out", tmp_path / "run.nc")
+    _wait_for(Path(f"{marker}.ready"), proc)
+    time.sleep(1.0)  # inside main (handlers installed), simulating: 1000 s of inertial balls, about 40 s
+    assert proc.poll() is None, "simulate ended before the signal (make it longer)"
+    os.killpg(proc.pid, sig)  # Ctrl-C reaches the whole process group
+    _, err = _finish(proc)
+    assert proc.returncode == 128 + sig, (proc.returncode, err[-3000:])
+    _one_line(err, f"interrupted ({signal.Signals(sig).name})")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.ready"]
+
+
+def test_ctrl_c_during_the_netcdf_write_is_not_swallowed(tmp_path):
+    out = tmp_path / "run.nc"
+    proc, marker = _start(tmp_path, "slow-netcdf", "simulate", "--duration", "0.05", "--discard", "0.01",
+                          "--fs", "5kHz", "--balls", "quasi-static", "--out", out)
+    _wait_for(Path(f"{marker}.writing"), proc)
+    time.sleep(0.3)  # inside the 3 s finalizer
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = _finish(proc)
+    assert proc.returncode == 130, (proc.returncode, err[-3000:])
+    _one_line(err, "interrupted (SIGINT)")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.ready", "m.writing"]  # no run.nc, no temp
+
+
+@pytest.mark.parametrize("sig,group", [(signal.SIGINT, True), (signal.SIGTERM, False)])
+def test_signal_during_sweep_stops_workers_and_releases_the_lock(tmp_path, sig, group):
+    """SIGINT to the process group (a terminal's Ctrl-C), SIGTERM to the driver only (a job
+    scheduler's stop): either way the workers are gone within 5 s of the driver's exit."""
+    psutil = pytest.importorskip("psutil")
+    cfg = tmp_path / "slow.toml"
+    cfg.write_text(LONG)  # 20 cases of 1 s or more: far from done when the signal comes
+    out = tmp_path / "slow.zarr"
+    proc, marker = _start(tmp_path, "plain", "sweep", cfg, "--out", out, "--workers", "2", "--no-progress")
+    driver = psutil.Process(proc.pid)
+    deadline = time.monotonic() + 120
+    workers: list = []
+    while len(workers) < 2:  # the pool's workers, under the fork server (or spawned)
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "no two workers within 120 s"
+        time.sleep(0.2)
+        with pytest.MonkeyPatch.context():
+            try:
+                kids = driver.children(recursive=True)
+                workers = [k for k in kids if k.ppid() != proc.pid or "spawn_main" in " ".join(k.cmdline())]
+            except psutil.Error:
+                workers = []
+    family = driver.children(recursive=True)
+    if group:
+        os.killpg(proc.pid, sig)
+    else:
+        os.kill(proc.pid, sig)
+    _, err = _finish(proc, 60)
+    assert proc.returncode == 128 + sig, (proc.returncode, err[-3000:])
+    _one_line(err, f"interrupted ({signal.Signals(sig).name}): finished cases are kept")
+    _, alive = psutil.wait_procs(family, timeout=5)
+    assert not alive, f"left 5 s after the driver: {[p.cmdline()[:3] for p in alive]}"
+    assert not list(tmp_path.glob(".*.lock")) and not list(tmp_path.glob(".slow.zarr.tmp-*"))
+    assert not list(out.rglob("*.partial"))
