@@ -219,3 +219,49 @@ def test_reproduce_checks_a_measured_record_first(cli, tmp_path):
         r = cli("reproduce", "--fast", "--out", str(tmp_path / "study"), "--measured", f"1500={bad}", "--no-progress")
     one_error_line(r, "measured", "bad.csv")
     assert time.perf_counter() - t0 < 20 and not (tmp_path / "study").exists()
+
+
+# --- analysis commands: --plot checked before the analysis starts (issue 15, item 9) ----------
+
+def _analysis_args(command, signal_file):
+    if command == "spectrum":
+        return ["spectrum", signal_file, "--bearing", "skf-6205-2rs-jem", "--fs", "12kHz", "--rpm", "1797"]
+    if command == "diagnose":
+        return ["diagnose", signal_file, "--bearing", "skf-6205-2rs-jem", "--fs", "12kHz", "--rpm", "1797"]
+    return ["compare", signal_file, signal_file, "--sim-bearing", "skf-6205-2rs-jem", "--meas-bearing",
+            "skf-6205-2rs-jem", "--fs", "12kHz", "--sim-fs", "12kHz", "--rpm", "1797", "--sim-rpm", "1797"]
+
+
+@pytest.fixture
+def no_analysis(monkeypatch):
+    """Every analysis command reads its signal through _read: reaching it fails the test."""
+    import bearingsim.cli._analysis as analysis
+
+    def started(*a, **k):
+        raise AssertionError("the analysis started before the plot path was checked")
+
+    monkeypatch.setattr(analysis, "_read", started)
+
+
+@pytest.mark.parametrize("command", ["spectrum", "diagnose", "compare"])
+@pytest.mark.parametrize("plot,needles", [
+    ("fig.svg", ["plot", "fig.svg", ".png"]),
+    ("missing/fig.png", ["plot", "existing folder"]),
+    ("alias.png", ["plot", "alias.png", "input"]),  # a symlink to the input signal
+])
+def test_analysis_plot_checked_before_the_analysis(cli, tmp_path, monkeypatch, no_analysis, command, plot, needles):
+    monkeypatch.chdir(tmp_path)
+    signal_file = tmp_path / "sig.csv"
+    signal_file.write_text("accel\n" + "\n".join("0.1" for _ in range(10)) + "\n")
+    (tmp_path / "alias.png").symlink_to(signal_file)
+    before = signal_file.read_bytes()
+    one_error_line(cli(*_analysis_args(command, "sig.csv"), "--plot", plot), *needles)
+    assert signal_file.read_bytes() == before
+
+
+@pytest.mark.parametrize("command", ["spectrum", "diagnose", "compare"])
+def test_analysis_plot_on_a_read_only_file_system(cli, tmp_path, read_only_dir, no_analysis, command):
+    signal_file = tmp_path / "sig.csv"
+    signal_file.write_text("accel\n0.1\n0.2\n")
+    line = one_error_line(cli(*_analysis_args(command, signal_file), "--plot", read_only_dir / "f.png"), "plot")
+    assert os.strerror(errno.EROFS) in line

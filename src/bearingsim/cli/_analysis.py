@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from bearingsim.cli._common import bearing_entry, emit_json, speed_hz
+from bearingsim.cli._common import bearing_entry, check_plot, emit_json, speed_hz
 from bearingsim.errors import InputError
 
 BEARING_HELP = "Catalog name (see `bearingsim bearings`) or path to a bearing .toml file."
@@ -118,6 +118,7 @@ def spectrum(
     plot: str = typer.Option(None, "--plot", help=PLOT_HELP),
 ) -> None:
     """Amplitude or squared envelope spectrum with labelled peaks (shaft, line, FTF, BPFO, BPFI, BSF, sidebands)."""
+    check_plot(plot, inputs=[file])
     from bearingsim import __version__
     from bearingsim.kinematics import characteristic_frequencies
     from bearingsim.peaks import label_peaks
@@ -256,6 +257,7 @@ def diagnose(
     plot: str = typer.Option(None, "--plot", help=PLOT_HELP + " (one file only)"),
 ) -> None:
     """Outer race / inner race / ball / none, from three squared envelope spectra, with the evidence."""
+    check_plot(plot, inputs=files)
     from tqdm import tqdm
 
     entry = bearing_entry(bearing)
@@ -371,6 +373,7 @@ def compare(
     plot: str = typer.Option(None, "--plot", help=PLOT_HELP),
 ) -> None:
     """A simulated and a measured signal side by side, by family and harmonic."""
+    check_plot(plot, inputs=[sim, meas])
     from bearingsim.compare import compare_signals, plot_comparison
 
     line_hz = _line(line)

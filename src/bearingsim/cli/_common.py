@@ -48,3 +48,19 @@ def speed_hz(value: str, field: str = "rpm") -> float:
 def bearing_entry(name: str):
     """Catalog entry or TOML bearing by name (errors name the ``bearing`` field)."""
     return get_entry(name)
+
+
+def check_plot(plot: str | None, inputs=()) -> None:
+    """Check a ``--plot`` path before the analysis starts (InputError naming ``plot``): a name
+    ending in .png (the figure is written as PNG whatever the name says), in an existing,
+    writable folder, not one of the ``inputs`` (writing would destroy it). None: no plot."""
+    from pathlib import Path
+
+    from bearingsim._files import check_output
+    from bearingsim.errors import InputError
+
+    if plot is None:
+        return
+    if Path(plot).suffix.lower() != ".png":
+        raise InputError("plot", plot, "a file name ending in .png")
+    check_output(plot, "plot", inputs=inputs, suffix=".png")
