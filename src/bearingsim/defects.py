@@ -599,13 +599,24 @@ class BallSpall:
                              f"at most a quarter of the ball circumference, {0.5 * math.pi * ball_radius:.6g} m")
 
     def drop_tables(self, *, ball_radius: float, inner_radius: float, outer_radius: float,
-                    n: int = 2049) -> tuple[SpallTable, SpallTable]:
+                    rolling_radius: float | None = None, n: int = 2049) -> tuple[SpallTable, SpallTable]:
         """(against the outer race, against the inner race): approach lost along the spin
-        angle (flat equivalents 1/rho = 1/R_b - 1/R and 1/R_b + 1/r_in) [m]."""
+        angle (flat equivalents 1/rho = 1/R_b - 1/R and 1/R_b + 1/r_in) [m].
+
+        ``ball_radius`` is the ball's radius in the model's plane (a_b = (R - r_in)/2, which is
+        D/2 cos(alpha) for an angular-contact bearing): it sets the drop, through the curvature
+        of the in-plane contact. ``rolling_radius`` is the radius of the circle the contacts
+        trace on the ball, D/2 (default: ``ball_radius``): the ball rolls about an axis
+        perpendicular to its contact line, so the contacts stay on a great circle whatever the
+        contact angle (Harris & Kotzalas, Essential Concepts, Sect. 9.3); it maps the pit's arc
+        length to spin angle. With a_b there, a pit on an SKF 7202 BEP ball (40 deg) came out
+        1 / cos(40 deg) = 1.31 times too wide in spin angle.
+        """
+        arc = ball_radius if rolling_radius is None else float(rolling_radius)
         rho_o = 1.0 / (1.0 / ball_radius - 1.0 / outer_radius)
         rho_i = 1.0 / (1.0 / ball_radius + 1.0 / inner_radius)
-        out = _flat_table(self.spin_angle, ball_radius, self.width, self.depth, self.edge,
+        out = _flat_table(self.spin_angle, arc, self.width, self.depth, self.edge,
                           self.cutter_radius, rho_o, n)
-        inn = _flat_table(self.spin_angle + math.pi, ball_radius, self.width, self.depth, self.edge,
+        inn = _flat_table(self.spin_angle + math.pi, arc, self.width, self.depth, self.edge,
                           self.cutter_radius, rho_i, n)
         return out, inn

@@ -480,8 +480,9 @@ def build_extended_model(base: Model, defects=(), *, housing: Housing | None = N
                 sl = drop_node_slopes(tab)
             blocks.append(Block(1, -1, 1.0, 0.0, tab, np.asarray(kout), np.asarray(kser), np.asarray(sl)))
         else:  # BallSpall
-            d.check_fits(a_b, b.n_balls)
-            t_out, t_in = d.drop_tables(ball_radius=a_b, inner_radius=r_in, outer_radius=r_out, n=table_nodes)
+            d.check_fits(b.ball_diameter / 2, b.n_balls)
+            t_out, t_in = d.drop_tables(ball_radius=a_b, inner_radius=r_in, outer_radius=r_out,
+                                        rolling_radius=b.ball_diameter / 2, n=table_nodes)
             f = characteristic_frequencies(b, 1.0)
             spin = float(f.bsf_hz)  # ball spin relative to the cage per unit shaft speed [-]
             n = t_out.rel_angle.size

@@ -336,6 +336,13 @@ def describe_defect(d) -> str:
     return f"{d['edge']} {kind} {d['width'] * 1e3:g} mm x {d['depth'] * 1e6:g} um"
 
 
+#: Loosest relative tolerance accepted [-]. Measured on the default model (0.3 s at 20 kHz):
+#: rtol = 1e-2 runs with inertial or quasi-static balls, healthy or spalled; 5e-2 (quasi-static)
+#: and 9.9e-2 (inertial) end in a step-size collapse, the error estimate no longer holding the
+#: step across ball-contact transitions. 1e-2 is already 1e4 times the default.
+MAX_RTOL = 1e-2
+
+
 def default_atol(model: Model, rtol: float) -> np.ndarray:
     """Per-state absolute tolerance rtol * (1e-5 m, 1e-2 m/s) (see ATOL_SCALE_*) [m, m/s]."""
     n = model.n_states
@@ -485,9 +492,10 @@ def simulate(bearing, operating: Operating, defect=None, *,
         raise InputError("balls", balls, "one of " + ", ".join(BALLS))
     if solver not in SOLVER_NAMES:
         raise InputError("solver", solver, "one of " + ", ".join(SOLVER_NAMES))
-    rtol = _num("rtol", rtol, "a relative tolerance in (0, 0.1)")
-    if not 0 < rtol < 0.1:
-        raise InputError("rtol", rtol, "a relative tolerance in (0, 0.1)")
+    rtol = _num("rtol", rtol, f"a relative tolerance in (0, {MAX_RTOL:g}]")
+    if not 0 < rtol <= MAX_RTOL:
+        raise InputError("rtol", rtol, f"a relative tolerance in (0, {MAX_RTOL:g}] (looser tolerances let the "
+                         "step grow across contact transitions until it collapses)")
     if first_step is not None:
         first_step = _num("first_step", first_step, "a positive initial step [s] or None")
         if not 0 < first_step < duration:
@@ -499,7 +507,7 @@ def simulate(bearing, operating: Operating, defect=None, *,
         elif hasattr(d, "drop_table"):
             d.check_fits(b.inner_race_diameter / 2)
         else:
-            d.check_fits(0.25 * (b.outer_race_diameter - b.inner_race_diameter), b.n_balls)
+            d.check_fits(b.ball_diameter / 2, b.n_balls)  # arc on the rolling circle, radius D/2
     if extended and record_ball_forces:
         raise InputError("record_ball_forces", True, "false with the extended model (not recorded yet)")
     if extended and solver != "dopri5" and solver not in SOLVER_NAMES:

@@ -161,3 +161,36 @@ def test_wider_than_quarter_circumference_rejected():
     with pytest.raises(InputError, match="quarter"):
         d.check_fits(R)
     OuterRaceSpall(angle=0.0, width=0.49 * math.pi * R, depth=30e-6).check_fits(R)
+
+
+def test_ball_pit_spans_its_arc_on_the_rolling_great_circle_in_3d():
+    # 3-D check of the spin-to-arc mapping of a ball pit on an angular-contact bearing. The ball
+    # rolls about an axis perpendicular to its contact line (contact angle alpha); the contact
+    # point is a point of the ball surface on that line. Spinning the ball by a small angle moves
+    # the material point under the contact along the surface by r dphi, r its distance from the
+    # spin axis: measured here by rotating the 3-D point, not assumed. The table must take that
+    # arc to the pit's width.
+    import math
+
+    from bearingsim.catalog import get_bearing
+    from bearingsim.defects import BallSpall
+
+    b = get_bearing("skf-7202-bep")
+    alpha = b.contact_angle  # [rad]
+    half = b.ball_diameter / 2
+    # ball centre at the origin; x radial, y along the ball's travel, z axial
+    contact = half * np.array([math.cos(alpha), 0.0, math.sin(alpha)])  # on the contact line
+    k = np.array([-math.sin(alpha), 0.0, math.cos(alpha)])  # rolling axis, perpendicular to it
+    dphi = 1e-6
+    rotated = (contact * math.cos(dphi) + np.cross(k, contact) * math.sin(dphi)
+               + k * np.dot(k, contact) * (1 - math.cos(dphi)))  # Rodrigues
+    arc_per_radian = np.linalg.norm(rotated - contact) / dphi
+    assert arc_per_radian == pytest.approx(half, rel=1e-9)  # D/2, whatever alpha
+    a_b = 0.25 * (b.outer_race_diameter - b.inner_race_diameter)
+    # the in-plane section is smaller: (D/2) cos(alpha), to the 0.45 % by which Table 1's race
+    # diameters put the contact at 40.3 instead of 40 deg (docs/model.md)
+    assert a_b == pytest.approx(half * math.cos(alpha), rel=5e-3)
+    pit = BallSpall(ball=0, width=0.5e-3, depth=20e-6, edge="sharp")
+    out, _ = pit.drop_tables(ball_radius=a_b, inner_radius=b.inner_race_diameter / 2,
+                             outer_radius=b.outer_race_diameter / 2, rolling_radius=half)
+    assert 2 * out.half_range * arc_per_radian == pytest.approx(pit.width, rel=1e-6)
