@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from bearingsim.cli._common import bearing_entry, check_plot, emit_json, speed_hz
+from bearingsim.cli._common import bearing_entry, check_record, emit_json, precheck, speed_hz
 from bearingsim.errors import InputError
 
 BEARING_HELP = "Catalog name (see `bearingsim bearings`) or path to a bearing .toml file."
@@ -76,7 +76,7 @@ def _line(text: str) -> float:
 def _read(path: str, fs, channel):
     from bearingsim.io import read_signal
 
-    return read_signal(path, fs=fs, channel=channel)
+    return check_record(read_signal(path, fs=fs, channel=channel))
 
 
 def _shaft(sig, rpm: str | None, estimate: bool, line_hz: float):
@@ -118,7 +118,7 @@ def spectrum(
     plot: str = typer.Option(None, "--plot", help=PLOT_HELP),
 ) -> None:
     """Amplitude or squared envelope spectrum with labelled peaks (shaft, line, FTF, BPFO, BPFI, BSF, sidebands)."""
-    check_plot(plot, inputs=[file])
+    precheck(plot=plot, inputs=[file], fs={"fs": fs})
     from bearingsim import __version__
     from bearingsim.kinematics import characteristic_frequencies
     from bearingsim.peaks import label_peaks
@@ -257,7 +257,7 @@ def diagnose(
     plot: str = typer.Option(None, "--plot", help=PLOT_HELP + " (one file only)"),
 ) -> None:
     """Outer race / inner race / ball / none, from three squared envelope spectra, with the evidence."""
-    check_plot(plot, inputs=files)
+    precheck(plot=plot, inputs=files, fs={"fs": fs})
     from tqdm import tqdm
 
     entry = bearing_entry(bearing)
@@ -373,7 +373,8 @@ def compare(
     plot: str = typer.Option(None, "--plot", help=PLOT_HELP),
 ) -> None:
     """A simulated and a measured signal side by side, by family and harmonic."""
-    check_plot(plot, inputs=[sim, meas])
+    precheck(plot=plot, inputs=[sim, meas], bearings={"sim-bearing": sim_bearing, "meas-bearing": meas_bearing},
+             fs={"fs": fs, "sim-fs": sim_fs})
     from bearingsim.compare import compare_signals, plot_comparison
 
     line_hz = _line(line)

@@ -64,3 +64,41 @@ def check_plot(plot: str | None, inputs=()) -> None:
     if Path(plot).suffix.lower() != ".png":
         raise InputError("plot", plot, "a file name ending in .png")
     check_output(plot, "plot", inputs=inputs, suffix=".png")
+
+
+def precheck(*, plot: str | None = None, inputs=(), bearings: dict | None = None, fs: dict | None = None) -> None:
+    """What an analysis command can check before it reads anything (one line, exit 2, naming
+    the option): the ``--plot`` path (see :func:`check_plot`), bearing names (option -> name;
+    the error names the option, e.g. ``sim-bearing``), sampling rates (option -> value, at
+    least ``bearingsim.io.base.MIN_FS``). None values are skipped."""
+    from bearingsim.errors import InputError
+    from bearingsim.io.base import check_fs
+
+    check_plot(plot, inputs)
+    for option, name in (bearings or {}).items():
+        if name is not None:
+            try:
+                get_entry(name)
+            except InputError as exc:
+                raise InputError(option, name, exc.allowed) from None
+    for option, value in (fs or {}).items():
+        if value is not None:
+            check_fs(value, option)
+
+
+#: Fewest samples an analysis command accepts in a record [-]. With fewer, spectral bins are
+#: wider than fs/1024 (11.7 Hz at 12 kHz), too coarse to tell the fault families apart (the
+#: CWRU 6205's BPFO and 2xBSF, 107 and 141 Hz at 1797 rpm, are 3 bins apart), and the
+#: diagnosis's AR search (orders up to 128) needs more than 4 x 128 = 512 samples. Without it a
+#: two-sample record failed deep inside with a message about an internal frequency range.
+MIN_RECORD_SAMPLES = 1024
+
+
+def check_record(sig):
+    """Return ``sig`` if it holds at least MIN_RECORD_SAMPLES samples (InputError ``file``)."""
+    from bearingsim.errors import InputError
+
+    if sig.n < MIN_RECORD_SAMPLES:
+        raise InputError("file", sig.source, f"a record of at least {MIN_RECORD_SAMPLES} samples to analyse "
+                         f"(it holds {sig.n}: too few for a spectrum that separates the fault lines)")
+    return sig

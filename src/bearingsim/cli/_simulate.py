@@ -87,6 +87,11 @@ def _read_config(path: str | None) -> dict:
         if name not in OPTIONS:
             raise InputError(f"config.{key}", value, "one of " + ", ".join(k.replace("_", "-") for k in OPTIONS))
         out[name] = value
+    bearing = out.get("bearing")
+    if isinstance(bearing, str) and bearing.lower().endswith(".toml") and not Path(bearing).is_absolute():
+        # Relative to the config file's folder, as in a sweep config, so that a config and its
+        # bearing file move together; a --bearing flag stays relative to the working folder.
+        out["bearing"] = str(p.parent / bearing)
     return out
 
 

@@ -66,8 +66,17 @@ class Signal:
         return replace(self, samples=self.samples[i0:i1])
 
 
+#: Lowest sampling rate of a vibration record [Hz]. Below 100 Hz (Nyquist 50 Hz) a record
+#: cannot show a rolling bearing's fault lines with their harmonics: at a shaft speed of even
+#: 10 Hz, BPFO and BPFI lie at 30-60 Hz, and the envelope analysis needs a resonance band of
+#: kHz. Condition-monitoring records are sampled at 1 kHz or more (CWRU 12-48 kHz, MFPT 48.8-97.7
+#: kHz); a smaller value is a unit slip ('12' for 12 kHz) or garbage (1e-300 put every line at 0 Hz).
+MIN_FS = 100.0
+
+
 def check_fs(fs: object, field_name: str = "fs") -> float:
-    """A sampling rate given by the user: number [Hz] or string with unit ('12 kHz')."""
+    """A sampling rate given by the user or a file: number [Hz] or string with unit ('12 kHz'),
+    at least :data:`MIN_FS`."""
     from bearingsim.units import parse_quantity
 
     value = parse_quantity(fs, "frequency", field_name) if isinstance(fs, str) else fs
@@ -75,8 +84,9 @@ def check_fs(fs: object, field_name: str = "fs") -> float:
         f = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError) as exc:
         raise InputError(field_name, fs, "a positive sampling rate, e.g. 12000 or '12 kHz'") from exc
-    if not (math.isfinite(f) and f > 0):
-        raise InputError(field_name, fs, "a positive sampling rate, e.g. 12000 or '12 kHz'")
+    if not (math.isfinite(f) and f >= MIN_FS):
+        raise InputError(field_name, fs, f"a sampling rate of at least {MIN_FS:g} Hz, e.g. 12000 or '12 kHz' "
+                         "(below that a record cannot show a bearing's fault lines)")
     return f
 
 

@@ -5,8 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from bearingsim.errors import InputError
-from bearingsim.io.base import Signal, check_file, unreadable
+from bearingsim.io.base import Signal, check_file, check_size, unreadable
 
 _HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"
 
@@ -22,6 +24,14 @@ def load_mat(path) -> tuple[Path, dict[str, Any]]:
     if _HDF5_MAGIC in head[:8] or head[512:520] == _HDF5_MAGIC:
         raise InputError("file", str(path), "a MATLAB v4-v7 .mat file (v7.3/HDF5 .mat is not supported; "
                          "re-save it with save(..., '-v7'))")
+    try:
+        # The variables' shapes from their headers, before loadmat reads (and decompresses)
+        # them all: a small compressed file can declare a record beyond the sample limit.
+        declared = scipy.io.whosmat(p)
+    except Exception as exc:  # noqa: BLE001 - as loadmat below
+        raise unreadable(p, "MATLAB .mat file", exc) from exc
+    for name, shape, _ in declared:
+        check_size(int(np.prod(shape, dtype=np.float64)), name, p)
     try:
         contents = scipy.io.loadmat(p, squeeze_me=True, struct_as_record=False)
     except Exception as exc:  # scipy raises ValueError, TypeError, OSError, zlib.error, ...

@@ -29,4 +29,6 @@ def fs_from_times(t, field: str, *, rel_tol: float = 1e-3) -> float:
     dev = float(np.max(np.abs(dt - med)) / med)
     if dev > rel_tol:
         raise InputError(field, f"spacing varies by {dev:.2%}", "uniformly spaced sample times")
-    return 1.0 / float((t[-1] - t[0]) / (t.size - 1))
+    from bearingsim.io.base import check_fs
+
+    return check_fs(1.0 / float((t[-1] - t[0]) / (t.size - 1)), f"{field} (sample rate)")
