@@ -114,3 +114,43 @@ def test_failed_creation_leaves_no_temp_or_folder(tmp_path, cfg, monkeypatch):
     with pytest.raises(OSError):
         SweepStore.open(tmp_path / "new" / "o.zarr", spec, cases)
     assert _listing(tmp_path) == ["tiny.toml"]
+
+
+def test_grid_above_the_case_limit_is_refused_at_once(cli, tmp_path, limit):
+    from bearingsim.sweep.config import MAX_CASES
+
+    # 11**6 = 1.8e6 grid points (the issue's 1e6-case grid took 98 s to dry-run).
+    values = ", ".join(str(1500 + i) for i in range(11))
+    keys = ["rpm", "radial_load", "axial_preload", "damping", "unbalance_force", "clearance"]
+    text = TINY.replace("[vary]\nrpm = [1500]\ndefect_depth = [\"10 um\"]\n",
+                        "[vary]\n" + "".join(f"{k} = [{values}]\n" for k in keys))
+    assert text != TINY
+    cfg = tmp_path / "huge.toml"
+    cfg.write_text(text)
+    with limit(10.0):
+        for extra in (["--dry-run"], ["--workers", "0", "--no-progress"]):
+            one_error_line(cli("sweep", str(cfg), "--out", str(tmp_path / "h.zarr"), *extra),
+                           "vary", f"{11 ** 6} cases", f"at most {MAX_CASES}")
+    assert _listing(tmp_path) == ["huge.toml"]
+
+
+def test_new_store_of_many_cases_writes_no_empty_chunks(tmp_path):
+    """1e4 cases: the empty store has no per-case chunk files (xarray wrote one empty record
+    chunk per case: 4 s at 1e4 cases, minutes and GB at 1e6), every case reads back pending,
+    and a finished case's record reads back. Checked by the files, not by a timing."""
+    from bearingsim.sweep import expand, parse_sweep
+    from bearingsim.sweep.store import SweepStore
+
+    values = ", ".join(str(1500 + i) for i in range(100))
+    loads = ", ".join(f'"{10 + i} N"' for i in range(100))
+    spec = parse_sweep(TINY.replace("rpm = [1500]", f"rpm = [{values}]\nradial_load = [{loads}]"))
+    cases = expand(spec, check=False)
+    assert len(cases) == 10_000
+    out = tmp_path / "many.zarr"
+    with SweepStore.open(out, spec, cases) as store:
+        assert sum(1 for p in out.rglob("*") if p.is_file()) < 100  # metadata and a few column chunks
+        assert store.records == {} and store.counts()["pending"] == 10_000
+        store.write_case(cases[7], {"status": "failed", "error": "x", "signals": {}})
+    assert [p.name for p in (out / "case_record" / "c").iterdir()] == ["7"]
+    with SweepStore.open(out, spec, cases) as store:
+        assert list(store.records) == [7] and store.records[7]["status"] == "failed"

@@ -26,7 +26,12 @@ from bearingsim.sweep.params import DEFECT_KEYS, PARAMS
 
 TABLES = ("sweep", "base", "vary", "sample")
 SWEEP_KEYS = ("name", "description", "seed", "repeats")
-MAX_CASES = 10_000_000
+#: Most cases in one sweep [-]. Why: the driver validates and holds every case (about 0.25 ms
+#: and a few KB each: a dry run of 1e5 cases takes about 30 s on one core, of 1e6 several
+#: minutes), and the store keeps one chunk file per case and signal (1e5 cases of 4 signals
+#: are half a million files). A larger study is several sweeps (one --out each, e.g. split
+#: along one [vary] key), which also run and resume independently.
+MAX_CASES = 100_000
 
 
 @dataclass(frozen=True)
@@ -263,7 +268,8 @@ def parse_sweep(text: str, *, name: str = "sweep", config_dir: str = ".") -> Swe
     sweep = Sweep(sweep_name.strip(), MappingProxyType(base), tuple(grid), tuple(ranges), sample_n,
                   sample_seed, seed, repeats, text, MappingProxyType(data), config_dir, description)
     if sweep.n_points > MAX_CASES:
-        raise InputError("vary", f"{sweep.n_points} cases", f"at most {MAX_CASES} cases per sweep")
+        raise InputError("vary", f"{sweep.n_points} cases", f"at most {MAX_CASES} cases per sweep (split a larger "
+                         "study into several sweeps, e.g. along one [vary] key; see docs/sweep.md)")
     _check_time_axis(base)
     return sweep
 

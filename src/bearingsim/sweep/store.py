@@ -193,9 +193,19 @@ class SweepStore:
 
     # -- records ---------------------------------------------------------------------------
     def _read_records(self) -> dict[int, dict]:
-        texts = self.group["case_record"][:]
+        # Only the chunks that exist (one file per finished case): asking zarr for all n reads
+        # n missing keys, minutes at 1e6 cases for a store that holds none yet.
+        try:
+            done = sorted(int(e.name) for e in os.scandir(self.path / "case_record" / "c") if e.name.isdigit())
+        except FileNotFoundError:
+            done = []
+        arr = self.group["case_record"]
+        if len(done) > len(self.cases) // 4:
+            texts = dict(enumerate(arr[:]))
+        else:
+            texts = {i: arr[i] for i in done if i < len(self.cases)}
         out = {}
-        for i, text in enumerate(texts):
+        for i, text in texts.items():
             if text:
                 rec = json.loads(str(text))
                 if rec.get("case_id") == self.cases[i].case_id:
@@ -493,14 +503,13 @@ def _now() -> str:
 def _create(path: Path, sweep: Sweep, cases: tuple[Case, ...], windowing: Windowing | None) -> None:
     """Write the empty store under a temporary name and rename it into place."""
     import xarray as xr
+    import zarr
 
     n = len(cases)
     coords = _case_coords(sweep, cases)
     ds = xr.Dataset(
         {"status": ("case", np.array([PENDING] * n, dtype=object), {"long_name": "pending, ok or failed"}),
-         "error": ("case", np.array([""] * n, dtype=object), {}),
-         "case_record": ("case", np.array([""] * n, dtype=object),
-                         {"long_name": "commit record of a finished case (JSON)"})},
+         "error": ("case", np.array([""] * n, dtype=object), {})},
         coords=coords,
     )
     ds.attrs.update({
@@ -527,8 +536,16 @@ def _create(path: Path, sweep: Sweep, cases: tuple[Case, ...], windowing: Window
         shutil.rmtree(tmp)
     try:
         with _quiet():
-            ds.to_zarr(str(tmp), mode="w", consolidated=True, zarr_format=3,
-                       encoding={"case_record": {"chunks": (1,)}})
+            ds.to_zarr(str(tmp), mode="w", consolidated=False, zarr_format=3)
+            # case_record: one chunk per case, none written yet, so only its metadata is made
+            # (xarray wrote every empty chunk: minutes and GB at 1e6 cases); unwritten chunks
+            # read as the fill value "", i.e. pending.
+            group = zarr.open_group(str(tmp), mode="r+", use_consolidated=False)
+            group.create_array("case_record", shape=(n,), chunks=(1,), dtype=str, fill_value="",
+                               dimension_names=("case",),
+                               attributes={"long_name": "commit record of a finished case (JSON)",
+                                           "coordinates": " ".join(sorted(k for k in coords if k != "case"))})
+            zarr.consolidate_metadata(str(tmp))
         os.rename(tmp, path)
     except BaseException:  # a full disk or Ctrl-C midway: leave no half-made store behind
         shutil.rmtree(tmp, ignore_errors=True)
