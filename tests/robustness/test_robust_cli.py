@@ -265,3 +265,23 @@ def test_analysis_plot_on_a_read_only_file_system(cli, tmp_path, read_only_dir, 
     signal_file.write_text("accel\n0.1\n0.2\n")
     line = one_error_line(cli(*_analysis_args(command, signal_file), "--plot", read_only_dir / "f.png"), "plot")
     assert os.strerror(errno.EROFS) in line
+
+
+@pytest.mark.parametrize("command", [["demo"], ["reproduce", "--fast"]])
+def test_demo_and_reproduce_on_a_read_only_or_full_disk_say_one_line(cli, read_only_dir, small_disk, command, limit):
+    # Every writer of these two commands goes through the one atomic writer: a read-only or a
+    # full file system is one line naming the path and the reason, exit 2, and nothing partial.
+    filler = small_disk / "filler"  # leave a few kB: a figure or a report no longer fits
+    free = os.statvfs(small_disk).f_bavail * os.statvfs(small_disk).f_frsize
+    filler.write_bytes(b"\0" * max(0, free - 8192))
+    for folder, reason in ((read_only_dir, "Read-only file system"), (small_disk, "No space left on device")):
+        with limit(240.0):
+            r = cli(*command, "--out", str(folder / "out"))
+        assert r.code == 2, (r.code, r.err[-500:])
+        # (the progress bar shares stderr: the error is its one line after it)
+        lines = [ln for ln in r.err.strip().splitlines() if ln.startswith("error:")]
+        assert len(lines) == 1 and reason in lines[0], r.err[-500:]
+        assert r.err.strip().splitlines()[-1] == lines[0]
+        assert "Traceback" not in r.err
+        leftovers = [p for p in folder.rglob("*") if p.is_file() and p != filler]
+        assert all(not p.name.startswith(".") for p in leftovers), leftovers  # no temp file left

@@ -43,10 +43,12 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_unreachable_scheduler_is_refused_fast_and_creates_nothing(cli, tmp_path, cfg, limit):
+@pytest.mark.parametrize("protocol", ["tcp", "tls", "ws"])
+def test_unreachable_scheduler_is_refused_fast_and_creates_nothing(cli, tmp_path, cfg, limit, protocol):
     # Nothing listens on a port just released: the connection is refused at once (before the
-    # probe, distributed waited its 30 s timeout, and had already created the store).
-    address = f"tcp://127.0.0.1:{_free_port()}"
+    # probe, distributed waited its 30 s timeout, and had already created the store). TLS and
+    # websockets run over TCP: the same probe answers for them.
+    address = f"{protocol}://127.0.0.1:{_free_port()}"
     with limit(15.0):
         r = cli("sweep", str(cfg), "--out", str(tmp_path / "o.zarr"), "--scheduler", address, "--no-progress")
     one_error_line(r, "--scheduler", address, "could not connect")

@@ -503,16 +503,18 @@ PROBE_SECONDS = 5.0
 
 
 def check_scheduler_reachable(address: str, timeout: float = PROBE_SECONDS) -> None:
-    """Raise InputError if nothing accepts a TCP connection at a ``tcp://`` scheduler address.
+    """Raise InputError if nothing accepts a TCP connection at a scheduler address.
 
     A cheap probe (one socket connect) so that an unreachable scheduler is refused in seconds
-    instead of after distributed's 30 s timeout; other protocols are left to distributed.
+    instead of after distributed's 30 s timeout. ``tls://``, ``ws://`` and ``wss://`` run over
+    TCP too, so the same connect tells whether anything listens (the handshake is left to
+    distributed); ``inproc://`` and ``ucx://`` are left to distributed.
     """
     import socket
     import urllib.parse
 
     parts = urllib.parse.urlsplit(address)
-    if parts.scheme != "tcp":
+    if parts.scheme not in ("tcp", "tls", "ws", "wss"):
         return
     try:
         with socket.create_connection((parts.hostname, parts.port), timeout=timeout):
