@@ -6,16 +6,17 @@ The public API is re-exported here; implementation lives in small private-ish mo
 
 __version__ = "0.1.0"
 
-from bearingsim.errors import BearingsimError, InputError
-from bearingsim.geometry import BallBearing
-from bearingsim.catalog import get_bearing, list_bearings, load_bearing_toml
-from bearingsim.kinematics import CharacteristicFrequencies, characteristic_frequencies
-
-# The simulation entry point and its inputs are loaded on first use (they import numba):
-# ``bearingsim.simulate(bearing, operating, defect, ...)``, ``bearingsim.Operating``,
-# ``bearingsim.OuterRaceSpall``, ``bearingsim.SimulationResult``.
+# Everything public is loaded on first use, so that ``import bearingsim`` costs nothing (the
+# command line starts fast, and a Ctrl-C during its start-up is caught by ``_entry``); the
+# simulation entry point imports numba: ``bearingsim.simulate(bearing, operating, defect, ...)``.
 _LAZY = {"Operating": "bearingsim.simulate", "SimulationResult": "bearingsim.simulate",
-         "OuterRaceSpall": "bearingsim.defects"}
+         "OuterRaceSpall": "bearingsim.defects",
+         "BearingsimError": "bearingsim.errors", "InputError": "bearingsim.errors",
+         "BallBearing": "bearingsim.geometry",
+         "get_bearing": "bearingsim.catalog", "list_bearings": "bearingsim.catalog",
+         "load_bearing_toml": "bearingsim.catalog",
+         "CharacteristicFrequencies": "bearingsim.kinematics",
+         "characteristic_frequencies": "bearingsim.kinematics"}
 
 
 def __getattr__(name: str):

@@ -114,3 +114,23 @@ def test_signal_during_sweep_stops_workers_and_releases_the_lock(tmp_path, sig, 
     assert not alive, f"left 5 s after the driver: {[p.cmdline()[:3] for p in alive]}"
     assert not list(tmp_path.glob(".*.lock")) and not list(tmp_path.glob(".slow.zarr.tmp-*"))
     assert not list(out.rglob("*.partial"))
+
+
+@pytest.mark.parametrize("delay", [0.05, 0.1, 0.2, 0.4])
+def test_ctrl_c_while_the_command_line_starts_is_one_line(delay):
+    # The console script imports its libraries before main() can install its handlers; a Ctrl-C
+    # then used to print a traceback. The entry point (bearingsim._entry) catches it.
+    import shutil
+
+    exe = shutil.which("bearingsim")
+    if exe is None:
+        pytest.skip("the bearingsim console script is not installed in this environment")
+    p = subprocess.Popen([exe, "frequencies", "--bearing", "6205", "--rpm", "1500"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    time.sleep(delay)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=30)
+    assert "Traceback" not in err, err
+    if p.returncode != 0:  # it may have finished first
+        assert p.returncode == 130, (p.returncode, err)
+        assert len([ln for ln in err.strip().splitlines() if ln.strip()]) == 1, err
