@@ -105,3 +105,13 @@ def test_json_outputs_carry_the_version(cli):
         r = cli(*args)
         assert r.code == 0, r.err
         assert json.loads(r.out)["version"] == __version__, args
+
+
+def test_version_and_bare_command(cli):
+    from bearingsim import __version__
+
+    r = cli("--version")
+    assert r.code == 0 and r.out.strip() == f"bearingsim {__version__}"
+    r = cli()
+    assert r.code == 0, r.err
+    assert "Usage" in r.out + r.err and "error" not in r.err

@@ -21,6 +21,20 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
+def _print_version(value: bool) -> None:
+    if value:
+        from bearingsim import __version__
+
+        typer.echo(f"bearingsim {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", callback=_print_version, is_eager=True,
+                                       help="Print the version and exit.")) -> None:
+    """Simulate and analyse rolling-element ball bearing vibration."""
+
+
 # Command modules (each defines ``register(app)``). Keep one line per module.
 from bearingsim.cli import _info  # noqa: E402
 from bearingsim.cli import _simulate  # noqa: E402
@@ -107,7 +121,10 @@ def _run(argv: list[str] | None) -> int:
         # their own copy of click, so recognise click's exception by its interface rather than
         # by class; print it as one line like every other input error.
         if callable(getattr(exc, "format_message", None)) and isinstance(getattr(exc, "exit_code", None), int):
-            typer.echo(f"error: {_one_line(exc.format_message())}", err=True)
+            message = _one_line(exc.format_message())
+            if not message:  # bare `bearingsim`: click printed the help and has nothing to add
+                return 0
+            typer.echo(f"error: {message}", err=True)
             return exc.exit_code
         if os.environ.get("BEARINGSIM_TRACEBACK"):
             raise
