@@ -550,9 +550,34 @@ class Model:
                 v = ls.x
         res = residual(v)
         if not np.all(np.abs(res) < 1e-7):
+            v = self._bracketed_start(residual, fx0, fy0)
+            res = residual(v) if v is not None else res
+        if v is None or not np.all(np.abs(res) < 1e-7):
             raise SolverError(f"static equilibrium not found (force residual {res * f_scale} N); "
                               "check the loads, preload and clearance")
         return full_state(v)
+
+    def _bracketed_start(self, residual, fx0: float, fy0: float):
+        """Fallback of :meth:`equilibrium` for a light load at speed: the balls' centrifugal force
+        holds them off the inner race, so near the start the contact stiffness is zero and the
+        Newton-type solvers stall. The force along the load is monotone in the inner race's
+        displacement along it, so bisect for it (scipy's brentq, up to 100 um), then polish
+        both components with ``root``. Returns the scaled displacement, or None."""
+        load = math.hypot(fx0, fy0)
+        if load == 0.0:
+            return None
+        ux, uy = fx0 / load, fy0 / load
+
+        def along(s):
+            r = residual(np.array([s * ux, s * uy]))
+            return r[0] * ux + r[1] * uy
+
+        try:
+            s = scipy.optimize.brentq(along, 0.0, 100.0, xtol=1e-12)
+        except ValueError:  # no sign change within 100 um: no equilibrium there
+            return None
+        sol = scipy.optimize.root(residual, np.array([s * ux, s * uy]), method="hybr", options={"xtol": 1e-13})
+        return sol.x if np.all(np.isfinite(sol.x)) else None
 
 
 def axial_approach_for_preload(axial_preload: float, k_series: float, n_balls: int, alpha: float,

@@ -203,3 +203,18 @@ def test_drop_interpolant_is_c1_accurate_and_does_not_overshoot():
     # its range (a linear interpolant jumps by up to drop'' h at every node)
     step_change = np.max(np.abs(np.diff(slope_fine)))
     assert step_change < 0.05 * np.ptp(slope_fine)
+
+
+@pytest.mark.parametrize("rpm", [3000, 6000])
+def test_light_load_at_speed_finds_its_equilibrium(rpm):
+    # issue 12: a catalog 6205 (no rotor share: only the inner race's weight) at 3000 rpm failed
+    # with "static equilibrium not found": the balls' centrifugal force holds them off the inner
+    # race, the contact stiffness at the start is zero and Newton stalls. The bracketed fallback
+    # finds it: the inner race hangs below the centre and is at rest there.
+    from bearingsim.simulate import Operating, simulate
+
+    r = simulate("skf-6205-2rs-jem", Operating.from_rpm(rpm), duration=0.02, discard=0.0, fs=20e3,
+                 balls="inertial")
+    y0 = r.displacement[0, 1]
+    assert y0 < 0
+    assert abs(r.acceleration[0, 1]) < 1.0  # starts at rest: no drop transient [m/s^2]
