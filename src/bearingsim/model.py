@@ -204,6 +204,11 @@ def contact_constants(bearing: BallBearing, defect: OuterRaceSpall | None, law: 
     r_bottom = (bearing.outer_race_diameter / 2 + defect.depth) / ca
     if defect.edge == "curved":
         rt = defect.cutter_radius
+        if rt <= bearing.ball_diameter / 2:
+            # a ball cannot rest in a sphere smaller than itself: no point contact inside the pit
+            raise InputError("defect.cutter_radius", rt,
+                             f"larger than the ball radius {bearing.ball_diameter / 2 * 1e3:.4g} mm for a curved pit "
+                             "(a ball cannot rest in a smaller sphere): a larger --cutter-radius, or --defect-edge sharp")
         k_arc = ball_race_constant(bearing, "outer", rolling_radius=rt, groove_radius=rt)
         k_bot = ball_race_constant(bearing, "outer", rolling_radius=r_bottom, groove_radius=rt)
     else:

@@ -218,3 +218,24 @@ def test_light_load_at_speed_finds_its_equilibrium(rpm):
     y0 = r.displacement[0, 1]
     assert y0 < 0
     assert abs(r.acceleration[0, 1]) < 1.0  # starts at rest: no drop transient [m/s^2]
+
+
+def test_a_curved_pit_needs_a_cutter_larger_than_the_ball():
+    # issue 12: a ball larger than the 4 mm cutter failed with "invalid curvature_sum"
+    import dataclasses
+
+    from bearingsim.catalog import get_bearing
+    from bearingsim.defects import OuterRaceSpall
+    from bearingsim.errors import InputError
+    from bearingsim.simulate import Operating, simulate
+
+    b = get_bearing("skf-6205-2rs-jem")
+    d = 9e-3
+    big = dataclasses.replace(b, name="big", ball_diameter=d, inner_race_diameter=b.pitch_diameter - d,
+                              outer_race_diameter=b.pitch_diameter + d, inner_groove_radius=0.52 * d,
+                              outer_groove_radius=0.53 * d)
+    pit = OuterRaceSpall(angle=-math.pi / 2, width=1e-3, depth=30e-6, edge="curved")
+    with pytest.raises(InputError, match="cutter_radius.*larger than the ball radius 4.5 mm"):
+        simulate(big, Operating.from_rpm(1800, supported_mass=1.0), pit, duration=0.02, discard=0.0)
+    ok = OuterRaceSpall(angle=-math.pi / 2, width=1e-3, depth=30e-6, edge="curved", cutter_radius=5e-3)
+    simulate(big, Operating.from_rpm(1800, supported_mass=1.0), ok, duration=0.02, discard=0.0, balls="quasi-static")
