@@ -195,6 +195,17 @@ class SimulationResult:
         return float(self.inputs["options"]["fs"])
 
     @property
+    def fault_family(self) -> tuple[str, float]:
+        """(name, frequency [Hz]) of the lines the run's defect makes: BPFO for an outer-race
+        spall (and for a healthy bearing, whose varying compliance beats at Nb x FTF = BPFO),
+        BPFI for an inner-race spall, 2xBSF for a ball spall (it strikes both races once per
+        spin); the first defect's when there are several."""
+        d = self.inputs["defect"]
+        kind = (d[0] if isinstance(d, list) and d else d or {}).get("kind")
+        key, name = {"inner-spall": ("bpfi", "BPFI"), "ball-spall": ("2xbsf", "2xBSF")}.get(kind, ("bpfo", "BPFO"))
+        return name, float(self.frequencies[key])
+
+    @property
     def n_samples(self) -> int:
         """Number of samples [-]."""
         return int(self.time.size)
@@ -255,7 +266,7 @@ class SimulationResult:
 
     def plot(self, path, *, window: float = 0.1, f_max: float | None = None, n_harmonics: int = 10) -> Path:
         """PNG with the vertical acceleration over a time window and its amplitude spectrum, the
-        BPFO harmonics marked (written atomically).
+        harmonics of the defect's family marked (:attr:`fault_family`; written atomically).
 
         Parameters
         ----------
@@ -264,9 +275,9 @@ class SimulationResult:
         window : float
             Length of the time window shown, from the first sample [s].
         f_max : float, optional
-            Upper frequency of the spectrum panel [Hz]; default 12 x BPFO.
+            Upper frequency of the spectrum panel [Hz]; default 12 x the family's frequency.
         n_harmonics : int
-            BPFO harmonics marked [-].
+            Harmonics of the family marked [-].
         """
         import matplotlib
 
@@ -279,8 +290,8 @@ class SimulationResult:
         if path.is_dir() or not (path.parent if str(path.parent) else Path(".")).is_dir():
             raise InputError("plot", str(path), "a file path in an existing folder, not a folder")
         a = self.acceleration[:, 1]
-        bpfo = float(self.frequencies["bpfo"])
-        f_max = 12 * bpfo if f_max is None else float(f_max)
+        family, f0 = self.fault_family
+        f_max = 12 * f0 if f_max is None else float(f_max)
         spec = amplitude_spectrum(a, self.fs)
         keep = spec.freq <= f_max
         n_win = max(2, min(self.n_samples, int(round(window * self.fs))))
@@ -292,9 +303,9 @@ class SimulationResult:
         ax1.set_title(f"{self.inputs['bearing']['name']}, {self.inputs['operating']['shaft_hz'] * 60:g} rpm, {what}")
         ax2.semilogy(spec.freq[keep], np.maximum(spec.amplitude[keep], 1e-300), lw=0.7)
         for k in range(1, n_harmonics + 1):
-            if k * bpfo <= f_max:
-                ax2.axvline(k * bpfo, color="tab:red", ls="--", lw=0.6, alpha=0.7,
-                            label="BPFO harmonics" if k == 1 else None)
+            if k * f0 <= f_max:
+                ax2.axvline(k * f0, color="tab:red", ls="--", lw=0.6, alpha=0.7,
+                            label=f"{family} harmonics" if k == 1 else None)
         ax2.set_xlabel("frequency [Hz]")
         ax2.set_ylabel("amplitude [m/s$^2$]")
         ax2.legend(loc="upper right")

@@ -180,3 +180,18 @@ def test_first_step_moves_the_steps_not_the_result():
 def test_first_step_rejects_bad_values(bad):
     with pytest.raises(InputError, match="first_step"):
         simulate("skf-7202-bep", Operating.from_rpm(1500), duration=0.02, discard=0.0, first_step=bad)
+
+
+def test_the_fault_family_follows_the_defect():
+    # issue 12: the plot and the summary marked BPFO whatever the defect
+    from bearingsim.defects import BallSpall, InnerRaceSpall
+
+    op = Operating.from_rpm(1800)
+    kw = dict(duration=0.02, discard=0.0, fs=20e3, balls="quasi-static")
+    cases = {None: "BPFO", SPALL: "BPFO", InnerRaceSpall(-math.pi / 2, 0.5e-3, 20e-6, edge="sharp"): "BPFI",
+             BallSpall(ball=0, width=0.5e-3, depth=20e-6, edge="sharp"): "2xBSF"}
+    for defect, family in cases.items():
+        r = simulate("skf-7202-bep", op, defect, **kw)
+        name, hz = r.fault_family
+        key = {"BPFO": "bpfo", "BPFI": "bpfi", "2xBSF": "2xbsf"}[family]
+        assert name == family and hz == pytest.approx(r.frequencies[key])

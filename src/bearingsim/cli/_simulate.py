@@ -274,6 +274,8 @@ def summary(result, out: str | None) -> dict:
         "peak_accel_y": float(np.max(np.abs(a[:, 1] - a[:, 1].mean()))),
         "bpfo_hz": result.frequencies["bpfo"],
         "bpfi_hz": result.frequencies["bpfi"],
+        "fault_family": result.fault_family[0],
+        "fault_hz": result.fault_family[1],
         "housing": result.inputs["options"].get("housing"),
         "slip": result.inputs["options"].get("slip"),
         "sensor": None if result.sensor is None else {
@@ -364,7 +366,8 @@ def simulate_cmd(
     what = describe_defect(s["defect"])
     typer.echo(f"{s['bearing']} at {s['rpm']:g} rpm, {what}; {s['balls']} balls, {s['contact']} contact")
     typer.echo(f"  {s['n_samples']} samples at {s['fs_hz']:g} Hz from t = {s['discard_s']:g} s to {s['duration_s']:g} s")
-    typer.echo(f"  rms acceleration x {s['rms_accel_x']:.4g} m/s^2, y {s['rms_accel_y']:.4g} m/s^2 (BPFO {s['bpfo_hz']:.2f} Hz)")
+    typer.echo(f"  rms acceleration x {s['rms_accel_x']:.4g} m/s^2, y {s['rms_accel_y']:.4g} m/s^2 "
+               f"({s['fault_family']} {s['fault_hz']:.2f} Hz)")
     if s["housing"]:
         typer.echo(f"  housing {s['housing']['mass']:g} kg, {s['housing']['stiffness']:.4g} N/m, "
                    f"{s['housing']['damping']:.5g} N s/m")
