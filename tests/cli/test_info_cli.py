@@ -115,3 +115,11 @@ def test_version_and_bare_command(cli):
     r = cli()
     assert r.code == 0, r.err
     assert "Usage" in r.out + r.err and "error" not in r.err
+
+
+def test_contact_shows_the_paper_preset_only_for_the_study_bearing(cli):
+    r = cli("contact", "--bearing", "skf-7202-bep")
+    assert r.code == 0 and "paper-linear preset" in r.out
+    r = cli("contact", "--bearing", "6205")
+    assert r.code == 0 and "paper-linear" not in r.out
+    assert cli("contact", "--bearing", "6205", "--json").json()["paper_linear_n_per_m"] is None

@@ -94,7 +94,9 @@ def contact(
             out[f"stiffness_{race}"] = float(c.stiffness(q))
         out[race] = row
     out["k_series"] = series_constant(out["k_inner"], out["k_outer"])
-    out["paper_linear_n_per_m"] = PAPER_LINEAR_STIFFNESS
+    # the study's linear stiffnesses belong to its bearing (docs/contact.md), not to any other
+    study_bearing = entry.key == "skf-7202-bep"
+    out["paper_linear_n_per_m"] = PAPER_LINEAR_STIFFNESS if study_bearing else None
     out["version"] = __version__
     if json_out:
         emit_json(out)
@@ -110,7 +112,8 @@ def contact(
                        f"k = {float(c.stiffness(q)):.4e} N/m, a x b = {float(a) * 1e3:.4f} x {float(b) * 1e3:.4f} mm, "
                        f"p_max = {float(c.max_pressure(q)) / 1e6:.0f} MPa")
     typer.echo(f"  series (inner + outer): K = {out['k_series']:.4e} N/m^1.5")
-    typer.echo("  paper-linear preset: k_in = 5.699e8, k_out = 5.28e8, k_out in defect = 4.873e8 N/m")
+    if study_bearing:
+        typer.echo("  paper-linear preset: k_in = 5.699e8, k_out = 5.28e8, k_out in defect = 4.873e8 N/m")
 
 
 def register(app: typer.Typer) -> None:
