@@ -494,6 +494,12 @@ def simulate(bearing, operating: Operating, defect=None, *,
     extended = (housing is not None or slip is not None
                 or not (len(defects) == 0 or (len(defects) == 1 and type(defects[0]) is OuterRaceSpall)))
     duration, fs, discard = check_time_axis(duration, fs, discard)
+    top = characteristic_frequencies(b, operating.shaft_hz)
+    fs_min = 6.0 * max(top.bpfi_hz, top.two_bsf_hz)
+    if fs < fs_min:
+        # below this even the first three harmonics of the fault frequencies alias
+        raise InputError("fs", fs, f"at least {fs_min:.0f} Hz for this bearing at this speed (fs/2 must hold the "
+                                   f"first three harmonics of BPFI {top.bpfi_hz:.1f} Hz and 2xBSF {top.two_bsf_hz:.1f} Hz)")
     if isinstance(oversample, bool) or not isinstance(oversample, (int, np.integer)) or not 1 <= oversample <= 64:
         raise InputError("oversample", oversample, "a whole number from 1 to 64")
     oversample = int(oversample)

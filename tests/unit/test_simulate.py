@@ -195,3 +195,9 @@ def test_the_fault_family_follows_the_defect():
         name, hz = r.fault_family
         key = {"BPFO": "bpfo", "BPFI": "bpfi", "2xBSF": "2xbsf"}[family]
         assert name == family and hz == pytest.approx(r.frequencies[key])
+
+
+def test_a_sample_rate_that_aliases_every_fault_line_is_refused():
+    # issue 12: --fs 50 was accepted silently (BPFO of the 7202 at 1500 rpm is 100.7 Hz)
+    with pytest.raises(InputError, match=r"fs.*at least 896 Hz"):
+        simulate("skf-7202-bep", Operating.from_rpm(1500), duration=0.5, discard=0.1, fs=50.0)
