@@ -134,3 +134,18 @@ def test_ctrl_c_while_the_command_line_starts_is_one_line(delay):
     if p.returncode != 0:  # it may have finished first
         assert p.returncode == 130, (p.returncode, err)
         assert len([ln for ln in err.strip().splitlines() if ln.strip()]) == 1, err
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="zombie state read from /proc (Linux)")
+def test_a_driver_that_exited_but_is_not_reaped_counts_as_gone():
+    # The workers' watchdog asked kill(pid, 0), which a zombie still answers: a worker blocked on
+    # a dead driver then kept the driver's output pipes open until its parent gave up.
+    from bearingsim.sweep.runner import _alive
+
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    deadline = time.monotonic() + 10
+    while _alive(child.pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _alive(child.pid)  # exited, not yet reaped (no wait() so far)
+    assert child.poll() == 0
+    assert _alive(os.getpid())

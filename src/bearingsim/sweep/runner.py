@@ -155,6 +155,24 @@ def _mp_context():
 WATCHDOG_SECONDS = 1.0
 
 
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` still runs. A driver that has exited but whose parent has not
+    reaped it yet (a zombie: the parent is a program still reading the driver's output) still
+    answers ``kill(pid, 0)``; on Linux its /proc state ("Z") says it is gone. Without this, a
+    worker blocked sending its result to a dead driver kept the driver's stdout open and its
+    parent waited forever."""
+    try:
+        os.kill(pid, 0)
+    except (ProcessLookupError, PermissionError):  # gone, or the pid is someone else's now
+        return False
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as fh:
+            state = fh.read().rsplit(b")", 1)[1].split()[0]
+        return state not in (b"Z", b"X")
+    except (OSError, IndexError):  # no /proc (not Linux): kill(pid, 0) is all there is
+        return True
+
+
 def _die_with_driver(driver_pid: int) -> None:
     """Process-pool initializer: end this worker when the driver dies (kill -9 included).
 
@@ -184,11 +202,7 @@ def _die_with_driver(driver_pid: int) -> None:
     def watch():
         while True:
             time.sleep(WATCHDOG_SECONDS)
-            try:
-                os.kill(driver_pid, 0)
-            except ProcessLookupError:
-                os._exit(1)
-            except PermissionError:  # exists, owned by someone else: not ours any more
+            if not _alive(driver_pid):
                 os._exit(1)
 
     threading.Thread(target=watch, name="bearingsim-driver-watchdog", daemon=True).start()
