@@ -50,6 +50,15 @@ class SpeedEstimate:
         return 60.0 * self.shaft_hz
 
 
+def _spectrum_of(x, fs, spectrum: Spectrum | None) -> Spectrum:
+    """The given amplitude spectrum, or that of the samples x at fs."""
+    if spectrum is not None:
+        return spectrum
+    if x is None or fs is None:
+        raise InputError("signal", None, "samples and fs, or a spectrum")
+    return amplitude_spectrum(_check_signal(x, fs), fs)
+
+
 def estimate_shaft_speed(x=None, fs: float | None = None, *, nominal_hz: float | None = None,
                          search: float = 0.1, search_hz: tuple | None = None, n_harmonics: int = 10,
                          line_hz: float | None = None, min_height_db: float = 6.0,
@@ -81,10 +90,7 @@ def estimate_shaft_speed(x=None, fs: float | None = None, *, nominal_hz: float |
     -------
     SpeedEstimate
     """
-    if spectrum is None:
-        if x is None or fs is None:
-            raise InputError("signal", None, "samples and fs, or a spectrum")
-        spectrum = amplitude_spectrum(_check_signal(x, fs), fs)
+    spectrum = _spectrum_of(x, fs, spectrum)
     if nominal_hz is not None:
         if not (np.isfinite(nominal_hz) and nominal_hz > 0):
             raise InputError("rpm", nominal_hz, "a positive nominal shaft speed")
@@ -186,10 +192,7 @@ def estimate_shaft_speed_blind(x=None, fs: float | None = None, *, bearing=None,
     -------
     SpeedEstimate
     """
-    if spectrum is None:
-        if x is None or fs is None:
-            raise InputError("signal", None, "samples and fs, or a spectrum")
-        spectrum = amplitude_spectrum(_check_signal(x, fs), fs)
+    spectrum = _spectrum_of(x, fs, spectrum)
     lo, hi = search_hz
     if not (0 < lo < hi):
         raise InputError("search_hz", search_hz, "a range 0 < f_lo < f_hi [Hz]")
