@@ -123,3 +123,19 @@ def test_contact_shows_the_paper_preset_only_for_the_study_bearing(cli):
     r = cli("contact", "--bearing", "6205")
     assert r.code == 0 and "paper-linear" not in r.out
     assert cli("contact", "--bearing", "6205", "--json").json()["paper_linear_n_per_m"] is None
+
+
+def test_help_keeps_the_defaults_written_in_brackets(cli):
+    # issue 12: rich markup took "[catalog]" and the like for style tags and dropped them
+    import re
+
+    from bearingsim.cli import _simulate
+
+    src = open(_simulate.__file__).read()
+    defaults = set(re.findall(r'help="[^"]*?(\[[A-Za-z][^\]"]*\])\.?"', src))
+    assert len(defaults) >= 5
+    r = cli("simulate", "--help")
+    assert r.code == 0
+    text = " ".join(r.out.split())
+    missing = [d for d in defaults if d not in text]
+    assert not missing, missing

@@ -19,6 +19,9 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    # Help texts give defaults in brackets, e.g. "[catalog]": rich markup would take those for
+    # style tags and drop them (issue 12: simulate --help lost 13 defaults).
+    rich_markup_mode=None,
 )
 
 def _print_version(value: bool) -> None:
@@ -121,8 +124,11 @@ def _run(argv: list[str] | None) -> int:
         # their own copy of click, so recognise click's exception by its interface rather than
         # by class; print it as one line like every other input error.
         if callable(getattr(exc, "format_message", None)) and isinstance(getattr(exc, "exit_code", None), int):
+            if type(exc).__name__ == "NoArgsIsHelpError":  # bare `bearingsim`: the help, not an error
+                typer.echo(exc.format_message())
+                return 0
             message = _one_line(exc.format_message())
-            if not message:  # bare `bearingsim`: click printed the help and has nothing to add
+            if not message:  # the help was printed already and there is nothing to add
                 return 0
             typer.echo(f"error: {message}", err=True)
             return exc.exit_code
