@@ -40,14 +40,16 @@ SCALARS = ("rms_accel_y", "peak_accel_y", "mean_disp_y")
 ARRAYS = ("bpfo_lines", "accel_y_every_100th")
 
 
-def summarise(name: str, *, rtol_factor: float = 1.0, first_step: float | None = None) -> dict:
+def summarise(name: str, *, rtol_factor: float = 1.0, first_step: float | None = None,
+              speed_factor: float = 1.0) -> dict:
     """Run one case (0.25 s, 0.05 s discarded, 20 kHz) and reduce it to a small JSON record.
 
-    ``rtol_factor`` and ``first_step`` perturb the solver only (the spread they cause is the
-    numerical noise against which golden.json's tolerances are set).
+    ``rtol_factor`` and ``first_step`` perturb the solver, ``speed_factor`` (1 + 1e-13) the input
+    at the level of rounding: the spread they cause is the numerical noise against which
+    golden.json's tolerances are set.
     """
     spec = dict(CASES[name])
-    rpm = spec.pop("rpm", 1500)
+    rpm = spec.pop("rpm", 1500) * speed_factor
     rtol = spec.pop("rtol") * rtol_factor
     r = simulate("skf-7202-bep", Operating.from_rpm(rpm), spec.pop("defect"), duration=0.25, discard=0.05,
                  fs=20e3, rtol=rtol, first_step=first_step, **spec)

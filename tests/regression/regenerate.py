@@ -4,10 +4,13 @@ Run it only after a deliberate change of the simulator, and review the diff of g
 
 Besides the golden outputs it measures their numerical noise, so that each tolerance of
 test_golden.py comes from a measured spread: every case is run again with the solver
-perturbed (rtol x 0.5, rtol x 2, a first step of 1e-8 s instead of the solver's estimate) and
-on another CPU model (numba's ``generic`` x86-64 target, no FMA and no AVX, in a subprocess
-with its own cache). golden.json stores, per quantity, the largest deviation over these runs
-(``spread``) and the tolerance ``SAFETY`` x spread (at least ``FLOOR``).
+perturbed (rtol x 0.5, rtol x 2, a first step of 1e-8 s instead of the solver's estimate), with
+a rounding-level change of its input (shaft speed x (1 + 1e-13): what another CPU's or
+library's rounding does to every number of the run), and as on an older CPU (numba's
+``generic`` x86-64 target, no FMA and no AVX, and numpy held to its baseline kernels, no
+AVX2/AVX-512, in a subprocess with its own numba cache). golden.json stores, per quantity, the
+largest deviation over these runs (``spread``) and the tolerance ``SAFETY`` x spread (at least
+``FLOOR``).
 """
 
 import json
@@ -34,19 +37,30 @@ SAFETY = 10.0
 FLOOR = {"n_steps": 0.01}
 FLOOR_DEFAULT = 1e-8
 
-SOLVER_PERTURBATIONS = {
+PERTURBATIONS = {
     "rtol x 0.5": dict(rtol_factor=0.5),
     "rtol x 2": dict(rtol_factor=2.0),
     "first step 1e-8 s": dict(first_step=1e-8),
+    "speed x (1 + 1e-13)": dict(speed_factor=1.0 + 1e-13),
 }
 #: The step count moves with rtol by design; its spread is taken from the runs at the golden rtol.
-SAME_RTOL = ("first step 1e-8 s", "generic CPU")
+SAME_RTOL = ("first step 1e-8 s", "speed x (1 + 1e-13)", "older CPU")
 
 
-def _generic_cpu_runs() -> dict:
-    """The cases under NUMBA_CPU_NAME=generic with an empty numba cache (a subprocess)."""
+def _numpy_dispatch_targets() -> list[str]:
+    """numpy's SIMD targets above its build baseline on this machine (empty if unknown)."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__
+    except ImportError:  # another numpy layout: run the child with numpy's own choice
+        return []
+    return list(__cpu_dispatch__)
+
+
+def _older_cpu_runs() -> dict:
+    """The cases as on an older CPU (module docstring): a subprocess with an empty numba cache."""
     with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CPU_NAME="generic", NUMBA_CACHE_DIR=cache)
+        env = dict(os.environ, NUMBA_CPU_NAME="generic", NUMBA_CACHE_DIR=cache,
+                   NPY_DISABLE_CPU_FEATURES=" ".join(_numpy_dispatch_targets()))
         out = subprocess.run([sys.executable, __file__, "--child"], env=env, check=True,
                              capture_output=True, text=True).stdout
     return json.loads(out)
@@ -59,13 +73,13 @@ def main() -> None:
         print(json.dumps({name: summarise(name) for name in CASES}))
         return
     golden = {name: summarise(name) for name in CASES}
-    runs = {label: {name: summarise(name, **kw) for name in CASES} for label, kw in SOLVER_PERTURBATIONS.items()}
-    runs["generic CPU"] = _generic_cpu_runs()
+    runs = {label: {name: summarise(name, **kw) for name in CASES} for label, kw in PERTURBATIONS.items()}
+    runs["older CPU"] = _older_cpu_runs()
     cases = {}
     for name, ref in golden.items():
         devs = {label: deviation(r[name], ref) for label, r in runs.items()}
         spread, tol = {}, {}
-        for q in devs["generic CPU"]:
+        for q in devs["older CPU"]:
             labels = SAME_RTOL if q == "n_steps" else tuple(devs)
             spread[q] = {label: devs[label][q] for label in labels}
             tol[q] = max(SAFETY * max(spread[q].values()), FLOOR.get(q, FLOOR_DEFAULT))

@@ -16,7 +16,8 @@ GOLDEN = json.loads((HERE / "golden.json").read_text())["cases"]
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_simulator_matches_golden(name):
     # Each tolerance is golden.json's measured numerical noise of that quantity (the largest
-    # deviation over rtol x 0.5 / x 2, a shifted first step and numba's generic CPU, at the
+    # deviation over rtol x 0.5 / x 2, a shifted first step, a 1e-13 change of the speed and an
+    # older CPU (numba's generic target, numpy without AVX2/AVX-512), at the
     # converged golden rtol of cases.py) times a safety factor of 10; regenerate.py measures it.
     want = GOLDEN[name]
     dev = deviation(summarise(name), want)
