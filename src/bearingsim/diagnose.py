@@ -44,7 +44,7 @@ from bearingsim.geometry import BallBearing
 from bearingsim.kinematics import CharacteristicFrequencies, characteristic_frequencies
 from bearingsim.peaks import PeakReport, label_peaks
 from bearingsim.signal.envelope import EnvelopeSpectrum, default_min_bandwidth, envelope_spectrum
-from bearingsim.signal.kurtogram import KurtogramBand, fast_kurtogram
+from bearingsim.signal.kurtogram import KurtogramBand
 from bearingsim.signal.prewhiten import ar_residual, cepstrum_prewhiten
 from bearingsim.signal.spectrum import _check_signal, amplitude_spectrum
 from bearingsim.signal.speed import SpeedEstimate, estimate_shaft_speed, estimate_shaft_speed_blind
@@ -295,8 +295,7 @@ def fault_confidence(excess: float, rival: float, margin: float = MIN_EXCESS) ->
     return float(excess / (excess + max(margin, rival)))
 
 
-def _fault_evidence(name: str, sources: dict, peaks: PeakSet, cf: CharacteristicFrequencies,
-                    decided: bool) -> FaultEvidence:
+def _fault_evidence(name: str, route: str, sources: dict, peaks: PeakSet, decided: bool) -> FaultEvidence:
     ev = sources[name]
     fault = ev.source.fault
     main = ev.matches[0]
@@ -304,7 +303,7 @@ def _fault_evidence(name: str, sources: dict, peaks: PeakSet, cf: Characteristic
     top = max(main.lines, key=lambda i: peaks.evidence[i]) if main.lines else None
     conf = fault_confidence(ev.excess, _rival_excess(sources, fault, name), ev.margin) if ev.present else 0.0
     return FaultEvidence(
-        fault=fault, family=CARRIER[fault], kinematic_hz=float(ev.source.combs[0].f0), route="",
+        fault=fault, family=CARRIER[fault], kinematic_hz=float(ev.source.combs[0].f0), route=route,
         slip=main.slip if main.lines else None, harmonics=main.harmonics, n_sidebands=len(main.sidebands),
         sideband_orders=tuple(j for _, _, j in main.sidebands), cage_harmonics=cage,
         top_hz=float(peaks.freq[top]) if top is not None else None,
@@ -430,11 +429,10 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         sources += fault_sources(characteristic_frequencies(b, shaft_hz), name)
 
     residual, ar_order = ar_residual(x)
-    kg = fast_kurtogram(residual, fs, min_bandwidth=default_min_bandwidth(top_fault, fs))
-    spectra = {"drs": envelope_spectrum(residual, fs, (kg.best.f_lo, kg.best.f_hi)),
+    spectra = {"drs": envelope_spectrum(residual, fs, "auto", min_bandwidth=default_min_bandwidth(top_fault, fs)),
                "cpw": envelope_spectrum(cepstrum_prewhiten(x), fs),
                "raw": envelope_spectrum(x, fs)}
-    spectra["drs"] = EnvelopeSpectrum(spectra["drs"].spectrum, spectra["drs"].band, kg)
+    kg = spectra["drs"].kurtogram
     found = {}
     for name, env in spectra.items():
         peaks = significant_peaks(env.spectrum, f_range, p_bin=p_bin)
@@ -448,10 +446,8 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
     decided = best_in(CLEANED)
     views = []
     for name, (env, peaks, srcs) in found.items():
-        ev = {}
-        for fault in FAULTS:
-            e = _fault_evidence(fault, srcs, peaks, cf, decided is not None and decided[1:] == (name, fault))
-            ev[fault] = FaultEvidence(**{**e.__dict__, "route": name})
+        ev = {fault: _fault_evidence(fault, name, srcs, peaks, decided is not None and decided[1:] == (name, fault))
+              for fault in FAULTS}
         views.append(EnvelopeView(name, ROUTES[name], env, peaks, srcs, ev,
                                   dict(frequencies=cf, f_range=f_range, tolerance=tolerance, line_hz=line_hz)))
     by_name = {v.name: v for v in views}

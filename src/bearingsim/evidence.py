@@ -49,7 +49,7 @@ SURROGATE_SCALES = np.r_[-np.arange(0.05, 0.2001, 0.0075), np.arange(0.05, 0.200
 #: Weight of a sideband's evidence relative to a carrier's.
 SIDEBAND_WEIGHT = 0.5
 #: A peak matches a comb position within this many bins (an interpolated peak is good to a
-#: fraction of a bin; the slip grid adds at most half a bin).
+#: fraction of a bin, and the slip is fitted to one line: the others sit within its rounding).
 MATCH_BINS = 1.5
 #: Smallest excess of a present source over its best surrogate, in log10 units (the lines it
 #: explains are 10^6 times less likely as noise than the best chance comb's). Derived from a
@@ -133,13 +133,15 @@ def significant_peaks(spectrum: Spectrum, f_range, *, p_bin: float = 0.01,
 @dataclass(frozen=True)
 class Comb:
     """Harmonics k f0 (1 + s), k = 1 ... ``max_harmonic`` (None: up to the range), of which
-    one of the first ``low`` must be present; sidebands at +- j ``modulator_hz`` if given."""
+    one of the first ``low`` must be present; sidebands at +- j ``modulator_hz`` if given
+    (``modulator_label`` names it in line labels)."""
 
     f0: float
     max_harmonic: int | None
     low: int
     modulator_hz: float | None
     label: str
+    modulator_label: str = ""
 
 
 @dataclass(frozen=True)
@@ -160,11 +162,11 @@ def fault_sources(cf: CharacteristicFrequencies, bearing: str = "") -> list[Sour
     fr, ftf = cf.shaft_hz, cf.ftf_hz
     pre = f"{bearing}:" if bearing else ""
     return [
-        Source(pre + "outer", "outer", bearing, (Comb(cf.bpfo_hz, None, 3, fr, "BPFO"),)),
-        Source(pre + "inner", "inner", bearing, (Comb(cf.bpfi_hz, None, 3, fr, "BPFI"),)),
+        Source(pre + "outer", "outer", bearing, (Comb(cf.bpfo_hz, None, 3, fr, "BPFO", "fr"),)),
+        Source(pre + "inner", "inner", bearing, (Comb(cf.bpfi_hz, None, 3, fr, "BPFI", "fr"),)),
         # BSF harmonics (odd: one race struck, even: both) with cage sidebands; the cage's own
         # lines (FTF is also the rate at which the faulty ball enters the load zone)
-        Source(pre + "ball", "ball", bearing, (Comb(cf.bsf_hz, None, 6, ftf, "BSF"),
+        Source(pre + "ball", "ball", bearing, (Comb(cf.bsf_hz, None, 6, ftf, "BSF", "FTF"),
                                                Comb(ftf, 3, 3, None, "FTF"))),
     ]
 
@@ -212,7 +214,7 @@ class SourceEvidence:
 
     @property
     def excess(self) -> float:
-        """score - best surrogate score; > 0 means present [-]."""
+        """score - best surrogate score; present from ``margin`` up [-]."""
         return self.score - self.null_max
 
     @property
@@ -358,9 +360,8 @@ def line_labels(sources: dict) -> dict:
         for comb, m in zip(ev.source.combs, ev.matches):
             for k, i in zip(m.harmonics, m.lines):
                 out.setdefault(i, pre + (comb.label if k == 1 else f"{k}x{comb.label}"))
-            mod = "fr" if comb.label in ("BPFO", "BPFI") else "FTF"
             for i, k, j in m.sidebands:
                 base = comb.label if k == 1 else f"{k}x{comb.label}"
-                out.setdefault(i, f"{pre}{base}{j:+d}{mod}")
+                out.setdefault(i, f"{pre}{base}{j:+d}{comb.modulator_label}")
     return out
 

@@ -64,13 +64,18 @@ def _umount(target) -> None:
     subprocess.run(["umount", str(target)], capture_output=True, timeout=10)
 
 
+def _tmpfs(tmp_path, name: str, options: str, what: str):
+    target = tmp_path / name
+    target.mkdir()
+    if not _mount(target, options):
+        pytest.skip(f"mounting {what} needs root and a mount-capable container")
+    return target
+
+
 @pytest.fixture
 def small_disk(tmp_path):
     """A 1 MiB tmpfs (a full disk after 1 MiB); skipped where mounting is not allowed."""
-    target = tmp_path / "small"
-    target.mkdir()
-    if not _mount(target, "size=1m"):
-        pytest.skip("mounting a tmpfs needs root and a mount-capable container")
+    target = _tmpfs(tmp_path, "small", "size=1m", "a tmpfs")
     yield target
     _umount(target)
 
@@ -78,9 +83,16 @@ def small_disk(tmp_path):
 @pytest.fixture
 def read_only_dir(tmp_path):
     """A folder on a read-only file system (a tmpfs mounted ro); skipped where not allowed."""
-    target = tmp_path / "ro"
-    target.mkdir()
-    if not _mount(target, "ro,size=1m"):
-        pytest.skip("mounting a read-only tmpfs needs root and a mount-capable container")
+    target = _tmpfs(tmp_path, "ro", "ro,size=1m", "a read-only tmpfs")
     yield target
     _umount(target)
+
+def one_error_line(r, *needles):
+    """The run failed with exit 2 and exactly one stderr line `error: ...` holding each needle."""
+    assert r.code == 2, (r.code, r.out, r.err)
+    lines = r.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), r.err
+    for n in needles:
+        assert n in lines[0], (n, lines[0])
+    assert "Traceback" not in r.err
+    return lines[0]

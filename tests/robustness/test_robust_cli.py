@@ -15,20 +15,11 @@ from bearingsim import _files
 from bearingsim.errors import OutputError
 from bearingsim.limits import MAX_SAMPLES
 
-from conftest import time_limit
+from conftest import one_error_line, time_limit
 
 FAST = ["--duration", "0.05", "--discard", "0.01", "--fs", "5kHz", "--balls", "quasi-static"]
 
 
-def one_error_line(r, *needles):
-    """The run failed with exit 2 and exactly one stderr line `error: ...` holding each needle."""
-    assert r.code == 2, (r.code, r.out, r.err)
-    lines = r.err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), r.err
-    for n in needles:
-        assert n in lines[0], (n, lines[0])
-    assert "Traceback" not in r.err
-    return lines[0]
 
 
 @pytest.mark.parametrize("args,needles", [

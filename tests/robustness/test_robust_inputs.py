@@ -10,8 +10,7 @@ import pytest
 from bearingsim.io.base import MIN_FS
 from bearingsim.limits import MAX_SAMPLES
 
-from conftest import time_limit
-from test_robust_cli import one_error_line
+from conftest import one_error_line, time_limit
 
 
 @pytest.fixture

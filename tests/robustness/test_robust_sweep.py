@@ -18,6 +18,8 @@ import pytest
 from bearingsim import _files
 from bearingsim.errors import InputError
 
+from conftest import one_error_line
+
 SRC = Path(__file__).resolve().parents[2] / "src"
 
 TINY = """
@@ -44,12 +46,6 @@ SLOW = TINY.replace('balls = "quasi-static"', 'balls = "inertial"').replace('"0.
     .replace("rpm = [1500]", "rpm = [1500, 1600, 1700, 1800, 1900, 2000, 2100, 2200]")
 
 
-def one_error_line(r, *needles):
-    assert r.code == 2, (r.code, r.out, r.err)
-    lines = r.err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), r.err
-    for n in needles:
-        assert n in lines[0], (n, lines[0])
 
 
 @pytest.mark.parametrize("name,foreign", [("*", ".other.zarr.tmp-123"), ("[ab]", ".a.tmp-77"),

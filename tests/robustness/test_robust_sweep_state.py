@@ -11,7 +11,8 @@ import pytest
 
 from bearingsim.errors import BearingsimError
 
-from test_robust_sweep import TINY, one_error_line
+from conftest import one_error_line
+from test_robust_sweep import TINY
 
 
 @pytest.fixture

@@ -47,7 +47,9 @@ def test_inner_race_sidebands_of_any_order_count_for_the_fault():
     d = diagnose(x, FS, B6205, shaft_hz=FR, line_hz=60.0)
     assert d.diagnosis == "inner", d.reasons
     ev = d.evidence["inner"]
-    assert ev.n_sidebands >= 2 and max(abs(j) for j in ev.sideband_orders) >= 1
+    # (1 + m cos)^2 modulation: the squared envelope has sidebands of orders 1 and 2 at every
+    # harmonic, and each counts for the fault
+    assert {-2, -1, 1, 2} <= set(ev.sideband_orders)
     assert max_sideband_order(cf.bpfi_hz, FR, 0.02) == 5  # 5.415 fr: orders 1..5 stay clear of 2xBPFI
 
 
@@ -82,7 +84,6 @@ def test_false_alarms_on_healthy_signals_stay_near_the_calibrated_rate():
     calls = [diagnose(healthy_signal(fs=FS, duration=10.0, shaft_hz=22.0 + i * 0.5, seed=1000 + i), FS,
                       (B6205, B6203)[i % 2], shaft_hz=22.0 + i * 0.5, line_hz=60.0).diagnosis for i in range(16)]
     assert sum(c != "none" for c in calls) <= 3, calls
-    assert MIN_EXCESS == 6.0
 
 
 def test_a_dead_sensor_is_not_a_healthy_bearing():

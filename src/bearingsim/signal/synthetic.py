@@ -43,6 +43,12 @@ class SyntheticFault:
     snr_db: float
 
 
+def _check_positive(**values) -> None:
+    for name, v in values.items():
+        if not (np.isfinite(v) and v > 0):
+            raise InputError(name, v, "a positive number")
+
+
 def fault_signal(*, fs: float, duration: float, fault_hz: float, resonance_hz: float,
                  damping_ratio: float = 0.05, snr_db: float = 0.0, jitter: float = 0.01,
                  modulation_hz: float | None = None, modulation_depth: float = 0.0,
@@ -78,9 +84,7 @@ def fault_signal(*, fs: float, duration: float, fault_hz: float, resonance_hz: f
     -------
     SyntheticFault
     """
-    for name, v in (("fs", fs), ("duration", duration), ("fault_hz", fault_hz), ("resonance_hz", resonance_hz)):
-        if not (np.isfinite(v) and v > 0):
-            raise InputError(name, v, "a positive number")
+    _check_positive(fs=fs, duration=duration, fault_hz=fault_hz, resonance_hz=resonance_hz)
     if resonance_hz >= fs / 2:
         raise InputError("resonance_hz", resonance_hz, f"below fs/2 = {fs / 2:g} Hz")
     if not 0 < damping_ratio < 1:
@@ -138,9 +142,7 @@ def healthy_signal(*, fs: float, duration: float, shaft_hz: float, line_hz: floa
     seed : int
         Random seed (resonance, depths, amplitudes, phases, noise).
     """
-    for name, v in (("fs", fs), ("duration", duration), ("shaft_hz", shaft_hz), ("line_hz", line_hz)):
-        if not (np.isfinite(v) and v > 0):
-            raise InputError(name, v, "a positive number")
+    _check_positive(fs=fs, duration=duration, shaft_hz=shaft_hz, line_hz=line_hz)
     rng = np.random.default_rng(seed)
     n = int(round(duration * fs))
     t = np.arange(n) / fs
