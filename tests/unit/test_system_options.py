@@ -12,7 +12,7 @@ from bearingsim.dynamics.defects import BallSpall, InnerRaceSpall, OuterRaceSpal
 from bearingsim.errors import InputError
 from bearingsim.dynamics import _kernels as kr
 from bearingsim.dynamics.slip import Slip
-from bearingsim.dynamics.structure import Housing
+from bearingsim.dynamics.structure import Housing, Structure
 from bearingsim.dynamics.system import build_system
 
 B = get_bearing("skf-6205-2rs-jem")
@@ -25,7 +25,8 @@ BALL = BallSpall(2, 0.5e-3, 30e-6, edge="sharp", spin_angle=0.2)
 @pytest.mark.parametrize("balls", ["inertial", "quasi-static"])
 @pytest.mark.parametrize("contact", ["hertz", "paper-linear"])
 @pytest.mark.parametrize("case", ["inner", "ball", "all+slip+housing", "outer+housing", "slip-sine+unbalance",
-                                  "inner+housing", "outer+ball+inner", "outer+housing+unbalance"])
+                                  "inner+housing", "outer+ball+inner", "outer+housing+unbalance",
+                                  "outer+structure"])
 def test_every_kernel_equals_numpy_rhs(balls, contact, case, kernel):
     kw = dict(shaft_hz=29.95, supported_mass=3.0, balls=balls, contact=contact, kernel=kernel)
     defects, housing, slip = (), None, None
@@ -42,6 +43,9 @@ def test_every_kernel_equals_numpy_rhs(balls, contact, case, kernel):
         defects = (OUTER, BALL, INNER)  # four tables, no slip: the running-angle and per-ball paths
     elif case == "outer+housing":
         defects, housing = (OUTER,), Housing()
+    elif case == "outer+structure":  # three two-way modes: the seat is their sum
+        defects, housing = (OUTER,), Structure.from_modes([300.0, 2800.0, 4100.0], [6.0, 0.4, 0.8],
+                                                          [0.1, 0.03, 0.05], [1.0, 0.5, -0.7])
     elif case == "outer+housing+unbalance":
         # The unbalance acts on the rotor only, the pedestal feels only the contact forces
         # (Newton's third law on the contacts).

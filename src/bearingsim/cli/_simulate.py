@@ -182,7 +182,10 @@ def simulate_cmd(**kw) -> None:
                f"to {s['duration_s']:g} s")
     typer.echo(f"  rms acceleration x {s['rms_accel_x']:.4g} m/s^2, y {s['rms_accel_y']:.4g} m/s^2 "
                f"({s['fault_family']} {s['fault_hz']:.2f} Hz)")
-    if s["housing"]:
+    if s["housing"] and "modes" in s["housing"]:
+        typer.echo("  structure: " + "; ".join(f"{m['frequency']:.5g} Hz, {m['mass']:.3g} kg, zeta {m['damping_ratio']:.3g}"
+                                              for m in s["housing"]["modes"]))
+    elif s["housing"]:
         typer.echo(f"  housing {s['housing']['mass']:g} kg, {s['housing']['stiffness']:.4g} N/m, "
                    f"{s['housing']['damping']:.5g} N s/m")
     if s["sensor"]:

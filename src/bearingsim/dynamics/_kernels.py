@@ -23,9 +23,11 @@ multiply-adds instead of 2 Nb transcendental calls; with slip each ball has its 
 its own pair), and looks each defect table up in O(1) on its uniform grid (cubic Hermite for
 the drop, linear for the contact constants).
 
-State layout, Nb balls: positions ``[x, y, (u_1..u_Nb), (xo, yo)]`` then the velocities in the
-same order; u_i is ball i's radial displacement from its nominal radius r_nom (inertial balls
-only), xo, yo the housing's (with a housing only).
+State layout, Nb balls: positions ``[x, y, (u_1..u_Nb), (q_1x, q_1y, ..., q_Mx, q_My)]`` then the
+velocities in the same order; u_i is ball i's radial displacement from its nominal radius r_nom
+(inertial balls only), q_k the coordinate of structural mode k (with a housing or structure
+only: M = 1 for the pedestal), the seat's displacement xo = sum_k q_kx
+(:mod:`bearingsim.dynamics.structure`).
 """
 
 from __future__ import annotations
@@ -60,10 +62,8 @@ P_FY = 21  # constant external force on the inner race, y [N]
 P_IMB = 22  # 1 / ball mass [1/kg]
 P_IM = 23  # 1 / inner-race mass [1/kg]
 P_INERTIAL = 24  # 1: inertial balls (a radial DOF each), 0: quasi-static (massless) balls
-P_HOUS = 25  # 1 if the housing DOFs xo, yo exist
-P_IMP = 26  # 1 / housing mass [1/kg]
-P_KP = 27  # housing stiffness to ground [N/m]
-P_CP = 28  # housing damping to ground [N s/m]
+P_HOUS = 25  # number M of structural modes carrying the outer race (0: outer race fixed)
+P_MOFF = 26  # offset of the mode table: M rows [1 / m_k [1/kg], k_k [N/m], c_k [N s/m]]
 P_SLIP = 29  # 1 if the time table (speed fluctuation, ball jitter) is used
 P_TN = 30  # number of time knots K
 P_TINV = 31  # 1 / knot spacing [1/s]
@@ -169,8 +169,11 @@ def _rhs(t, y, p, dydt, inertial, housing, slip, group):
     """
     nb = int(p[P_NB])
     nbi = nb if inertial else 0
-    npos = 2 + nbi + (2 if housing else 0)
-    ihous = 2 + nbi  # index of xo
+    nmod = 0
+    if housing:
+        nmod = int(p[P_HOUS])
+    npos = 2 + nbi + 2 * nmod
+    ihous = 2 + nbi  # index of the first mode's x coordinate; mode k's x, y at ihous + 2 k, + 1
     # shaft and cage angles, with the speed fluctuation's angle offset ds
     # slip: the time table's row pair and fraction at t, found once for all its columns
     ds = 0.0
@@ -200,11 +203,17 @@ def _rhs(t, y, p, dydt, inertial, housing, slip, group):
     yo = 0.0
     vxo = 0.0
     vyo = 0.0
-    if housing:
+    if housing:  # the seat moves by the sum of the modal coordinates (structure.py)
         xo = y[ihous]
         yo = y[ihous + 1]
         vxo = y[npos + ihous]
         vyo = y[npos + ihous + 1]
+        for k in range(1, nmod):
+            j = ihous + 2 * k
+            xo += y[j]
+            yo += y[j + 1]
+            vxo += y[npos + j]
+            vyo += y[npos + j + 1]
     ca = p[P_CA]
     e0 = p[P_E0]
     kin = p[P_KIN]
@@ -376,11 +385,18 @@ def _rhs(t, y, p, dydt, inertial, housing, slip, group):
         if not inertial:
             fox = -fx
             foy = -fy
-        imp = p[P_IMP]
-        dydt[ihous] = vxo
-        dydt[ihous + 1] = vyo
-        dydt[npos + ihous] = (fox - p[P_KP] * xo - p[P_CP] * vxo) * imp
-        dydt[npos + ihous + 1] = (foy - p[P_KP] * yo - p[P_CP] * vyo) * imp
+        # every mode driven by the whole outer-race force: m_k q_k'' + c_k q_k' + k_k q_k = F_o
+        mo = int(p[P_MOFF])
+        for k in range(nmod):
+            j = ihous + 2 * k
+            r = mo + 3 * k
+            imp = p[r]
+            kp = p[r + 1]
+            cp = p[r + 2]
+            dydt[j] = y[npos + j]
+            dydt[j + 1] = y[npos + j + 1]
+            dydt[npos + j] = (fox - kp * y[j] - cp * y[npos + j]) * imp
+            dydt[npos + j + 1] = (foy - kp * y[j + 1] - cp * y[npos + j + 1]) * imp
 
 
 @njit(**_OPTS)

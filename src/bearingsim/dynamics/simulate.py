@@ -27,7 +27,7 @@ from bearingsim.dynamics.settings import (DEFAULT_OVERSAMPLE, MAX_RTOL, METHODS,
                                           default_atol)
 from bearingsim.dynamics.slip import Slip
 from bearingsim.dynamics.sources import BallWaviness, OffSizeBalls, Roughness, Waviness
-from bearingsim.dynamics.structure import Housing
+from bearingsim.dynamics.structure import Housing, Structure
 from bearingsim.dynamics.system import BearingSystem, as_defects, build_system
 from bearingsim.errors import InputError
 from bearingsim.validate import number
@@ -168,8 +168,8 @@ def build(bearing, operating: "Operating", defect=None, *, contact: str = "hertz
         housing = Housing()
     if housing is False:
         housing = None
-    if housing is not None and not isinstance(housing, Housing):
-        raise InputError("housing", housing, "a Housing, True or None")
+    if housing is not None and not isinstance(housing, (Housing, Structure)):
+        raise InputError("housing", housing, "a Housing, a Structure, True or None")
     if slip is not None and not isinstance(slip, Slip):
         raise InputError("slip", slip, "a Slip or None")
     mass = catalog_mass if operating.supported_mass is None else operating.supported_mass
@@ -211,13 +211,16 @@ class Samples:
     housing_acceleration: np.ndarray | None
     ball_forces: tuple | None
     stats: dict
+    sensor_acceleration: np.ndarray | None = None  # sum_k g_k q_k'' where some g_k != 1 (structure.py)
 
 
 def solve_system(system: BearingSystem, solver: Solver, output: Output, *, progress: bool = False) -> Samples:
     """Integrate a bearing system from its static equilibrium and sample it as ``output`` says.
 
     The inner-race displacement, velocity and acceleration (dy/dt of the velocity at the
-    samples), the housing's when there is one, and the ball forces if asked. With
+    samples), the housing's when there is one (the seat: the sum of the modal coordinates; and
+    the sensor point's sum_k g_k q_k'' where a mode's sensor gain is not 1), and the ball forces
+    if asked. With
     ``output.oversample`` q > 1 everything is sampled at q fs over a margin of 20 output samples
     beyond both ends (so that the decimation filter's edge transients fall outside the output)
     and decimated to fs with the anti-alias FIR of :func:`bearingsim.dynamics.sensor.resample`;
@@ -230,9 +233,11 @@ def solve_system(system: BearingSystem, solver: Solver, output: Output, *, progr
     ix = system.index
     housing = system.housing is not None
     base = [ix["x"], ix["y"], ix["vx"], ix["vy"]]
-    hous_states = [ix["xo"], ix["yo"]] if housing else []
+    hous_states = [int(i) for pair in zip(*system.mode_columns) for i in pair]  # q_1x, q_1y, q_2x, ...
+    gains = [m.sensor_gain for m in system.housing.modes] if housing else []
+    at_seat = all(g == 1.0 for g in gains)
     rec_states = list(range(system.n_states)) if output.ball_forces else base + hous_states
-    rec_der = [ix["vx"], ix["vy"]] + ([ix["vxo"], ix["vyo"]] if housing else [])
+    rec_der = [ix["vx"], ix["vy"]] + [i + system.n_positions for i in hous_states]
     fs, q, duration, discard = output.fs, output.oversample, output.duration, output.discard
     margin = 0.0 if q == 1 else 20.0 / fs
     t_rec = max(0.0, discard - margin)
@@ -245,10 +250,16 @@ def solve_system(system: BearingSystem, solver: Solver, output: Output, *, progr
         max_steps=solver.max_steps, h0=solver.first_step, progress=progress)
     st = res.states
     der = np.asarray(res.derivatives)
-    # the output channels, in this order: x, y, vx, vy, ax, ay (, xo, yo, axo, ayo). Slices of the
-    # recorded arrays (views: no copy of a 2 MHz record) unless every state is recorded
+    # the output channels, in this order: x, y, vx, vy, ax, ay (, xo, yo, axo, ayo (, sx, sy)), the
+    # seat's the sum over the modes, the sensor's weighted by the gains. Slices of the recorded
+    # arrays (views: no copy of a 2 MHz record) unless every state is recorded or there are modes
     cols = [st[:, rec_states.index(i)] for i in base + hous_states]
-    chans = cols[:4] + [der[:, 0], der[:, 1]] + ([cols[4], cols[5], der[:, 2], der[:, 3]] if housing else [])
+    chans = cols[:4] + [der[:, 0], der[:, 1]]
+    if housing:
+        chans += [sum(cols[4::2]), sum(cols[5::2]), sum(der[:, 2::2].T), sum(der[:, 3::2].T)]
+        if not at_seat:
+            chans += [sum(g * a for g, a in zip(gains, der[:, 2::2].T)),
+                      sum(g * a for g, a in zip(gains, der[:, 3::2].T))]
     forces = None
     if q == 1:
         t_out = res.t
@@ -273,15 +284,16 @@ def solve_system(system: BearingSystem, solver: Solver, output: Output, *, progr
     def pair(k):
         return np.column_stack(chans[k:k + 2])
 
+    one_mode = system.n_modes == 1
     if q == 1 and not output.ball_forces:  # x, y, vx, vy are columns 0-3 (and xo, yo 4-5) of st
         disp, vel = st[:, 0:2], st[:, 2:4]
-        h_disp = st[:, 4:6] if housing else None
+        h_disp = (st[:, 4:6] if one_mode else pair(6)) if housing else None
     else:
         disp, vel, h_disp = pair(0), pair(2), pair(6) if housing else None
     return Samples(time=t_out, displacement=disp, velocity=vel, acceleration=der[:, 0:2] if q == 1 else pair(4),
                    housing_displacement=h_disp,
-                   housing_acceleration=(der[:, 2:4] if q == 1 else pair(8)) if housing else None,
-                   ball_forces=forces, stats=stats)
+                   housing_acceleration=(der[:, 2:4] if q == 1 and one_mode else pair(8)) if housing else None,
+                   ball_forces=forces, stats=stats, sensor_acceleration=None if at_seat else pair(10))
 
 
 def model_parts(system: BearingSystem, solver: Solver, sensor=None, path=None) -> tuple[str, ...]:
@@ -355,8 +367,8 @@ def wrap(system: BearingSystem, key: str, operating: "Operating", defect, sample
 
             src = path.apply(housing_force(system, samples.time, samples.acceleration)[:, j], output.fs)
         else:
-            src = (samples.housing_acceleration if samples.housing_acceleration is not None
-                   else samples.acceleration)[:, j]
+            src = next(a for a in (samples.sensor_acceleration, samples.housing_acceleration, samples.acceleration)
+                       if a is not None)[:, j]
         sig, sfs = sensor.apply(src, output.fs)
     freqs = characteristic_frequencies(b, operating.shaft_hz).as_dict()
     cites = citations.for_parts(*model_parts(system, solver, sensor, path))
@@ -425,9 +437,11 @@ def simulate(bearing, operating: Operating, defect=None, *,
         Budget of solver step attempts [-].
     first_step : float, optional
         Initial step of the adaptive solver [s] (see :class:`Solver`).
-    housing : Housing or True, optional
-        Pedestal (outer race + housing) mass-spring-damper, two-way coupled to the contacts;
-        True for Sawalhi & Randall's values. The result then carries the housing motion [-].
+    housing : Housing, Structure or True, optional
+        The structure carrying the outer race, two-way coupled to the contacts: a pedestal
+        (outer race + housing mass-spring-damper; True for Sawalhi & Randall's values) or several
+        structural modes (:class:`bearingsim.dynamics.structure.Structure`). The result then
+        carries the seat's motion; the sensor reads sum_k g_k q_k'' [-].
     slip : Slip, optional
         Ball-position jitter and shaft-speed fluctuation (seeded) [-].
     sensor : Sensor, optional

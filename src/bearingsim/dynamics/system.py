@@ -82,7 +82,7 @@ from bearingsim.dynamics.contacts import (BALLS, CONTACTS, EDGE_BLEND_LENGTH, TA
                                           pit_constant_table, pit_constants, series_law)
 from bearingsim.dynamics.slip import Slip
 from bearingsim.dynamics.sources import as_sources, ball_tables, contact_half_lengths, race_tables, reference_load
-from bearingsim.dynamics.structure import Housing
+from bearingsim.dynamics.structure import Housing, Structure
 from bearingsim.errors import InputError, SolverError
 from bearingsim.validate import number
 
@@ -160,7 +160,7 @@ class BearingSystem:
     external_force: tuple[float, float]
     defects: tuple
     blocks: tuple
-    housing: Housing | None
+    housing: Housing | Structure | None
     slip: Slip | None
     slip_dt: float
     slip_table: np.ndarray | None
@@ -181,8 +181,20 @@ class BearingSystem:
     # -- layout ---------------------------------------------------------------------------
     @property
     def n_positions(self) -> int:
-        """Position coordinates: x, y, one per inertial ball, two for a housing [-]."""
-        return 2 + (self.n_balls if self.balls == "inertial" else 0) + (2 if self.housing else 0)
+        """Position coordinates: x, y, one per inertial ball, two per structural mode [-]."""
+        return 2 + (self.n_balls if self.balls == "inertial" else 0) + 2 * self.n_modes
+
+    @property
+    def n_modes(self) -> int:
+        """Structural modes carrying the outer race (1 for a pedestal, 0 without) [-]."""
+        return len(self.housing.modes) if self.housing is not None else 0
+
+    @property
+    def mode_columns(self) -> tuple[np.ndarray, np.ndarray]:
+        """State indices of the modal coordinates (q_1x..q_Mx, q_1y..q_My); their velocities are
+        these + n_positions. The seat moves by their sum [-]."""
+        j = 2 + (self.n_balls if self.balls == "inertial" else 0) + 2 * np.arange(self.n_modes)
+        return j, j + 1
 
     @property
     def n_states(self) -> int:
@@ -192,7 +204,7 @@ class BearingSystem:
     @property
     def index(self) -> dict[str, int]:
         """State indices of x, y, vx, vy, and u0, du0 (inertial balls), xo, yo, vxo, vyo
-        (housing) [-]."""
+        (the first structural mode's coordinates: the seat's with one mode) [-]."""
         h = self.n_positions
         nbi = self.n_balls if self.balls == "inertial" else 0
         ix = {"x": 0, "y": 1, "vx": h, "vy": h + 1}
@@ -305,7 +317,12 @@ class BearingSystem:
             return y[..., ix[name]:ix[name] + 1] if name in ix else 0.0
 
         x, yy, vx, vy = col("x"), col("y"), col("vx"), col("vy")
-        xo, yo, vxo, vyo = col("xo"), col("yo"), col("vxo"), col("vyo")
+        xo = yo = vxo = vyo = 0.0
+        if self.housing is not None:  # the seat: the sum of the modal coordinates
+            jx, jy = self.mode_columns
+            h = self.n_positions
+            xo, yo = y[..., jx].sum(axis=-1, keepdims=True), y[..., jy].sum(axis=-1, keepdims=True)
+            vxo, vyo = y[..., jx + h].sum(axis=-1, keepdims=True), y[..., jy + h].sum(axis=-1, keepdims=True)
         ca, e0 = self.cos_alpha, self.pre_approach
         if self.balls == "inertial":
             nb = self.n_balls
@@ -341,11 +358,11 @@ class BearingSystem:
             nb = self.n_balls
             u = y[2:2 + nb]
             out[h + 2:h + 2 + nb] = (self.r_nominal + u) * thr ** 2 - g * s + (q_in - q_out) * ca / self.ball_mass
-        if self.housing:
-            hs = self.housing
+        if self.housing:  # structure.py: m_k q_k'' + c_k q_k' + k_k q_k = F_o for every mode
             fox, foy = np.sum(q_out * ca * c), np.sum(q_out * ca * s)
-            out[ix["vxo"]] = (fox - hs.stiffness * y[ix["xo"]] - hs.damping * y[ix["vxo"]]) / hs.mass
-            out[ix["vyo"]] = (foy - hs.stiffness * y[ix["yo"]] - hs.damping * y[ix["vyo"]]) / hs.mass
+            for (jx, jy), m in zip(zip(*self.mode_columns), self.housing.modes):
+                out[h + jx] = (fox - m.stiffness * y[jx] - m.damping * y[h + jx]) / m.mass
+                out[h + jy] = (foy - m.stiffness * y[jy] - m.damping * y[h + jy]) / m.mass
         return out
 
     # -- static equilibrium -----------------------------------------------------------------
@@ -507,8 +524,8 @@ class BearingSystem:
         of the convex contact potential of the balls as damping-free series pairs (robust where
         the stiffness vanishes), then ``scipy.optimize.root`` (hybr, micrometres) on the full
         right-hand side, with each ball's displacement solved by bracketing for every inner-race
-        position. With a housing, everything is then moved by the pedestal's static deflection
-        F / k_p and polished by ``root`` on every position (only if the shifted start's force
+        position. With a housing, everything is then moved by the structure's static deflection
+        (each mode by F / k_k, the seat by their sum) and polished by ``root`` on every position (only if the shifted start's force
         residual exceeds 1e-6 of the rotor weight: the change of the balls' centrifugal load with
         the shift is of that order and its transient dies within the discarded start). If the
         polish does not converge (e.g. a ball on a pit edge) the shifted start is returned.
@@ -521,10 +538,12 @@ class BearingSystem:
         st = self._rigid_equilibrium()
         if not self.housing:
             return st
-        ix = self.index
         fx0, fy0 = self._static_load()
-        xo, yo = fx0 / self.housing.stiffness, fy0 / self.housing.stiffness
-        st[ix["xo"]], st[ix["yo"]] = xo, yo
+        jx, jy = self.mode_columns
+        modes = self.housing.modes
+        st[jx] = [fx0 / m.stiffness for m in modes]
+        st[jy] = [fy0 / m.stiffness for m in modes]
+        xo, yo = st[jx].sum(), st[jy].sum()
         st[0] += xo
         st[1] += yo
         if self.balls == "inertial":
@@ -535,7 +554,7 @@ class BearingSystem:
         masses = np.full(h, self.inner_mass)
         if self.balls == "inertial":
             masses[2:2 + self.n_balls] = self.ball_mass
-        masses[ix["xo"]] = masses[ix["yo"]] = self.housing.mass
+        masses[jx] = masses[jy] = [m.mass for m in modes]
         f_scale = max(self.inner_mass * 9.81, 1.0)
         um = 1e-6
 
@@ -630,7 +649,7 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
                  radial_load_angle: float = -math.pi / 2, unbalance_force: float = 0.0,
                  gravity: bool = True, cage_angle0: float = 0.0, defects=(),
                  contact: str = "hertz", balls: str = "inertial", damping: float = 200.0,
-                 clearance: float = 0.0, housing: Housing | None = None, slip: Slip | None = None,
+                 clearance: float = 0.0, housing: Housing | Structure | None = None, slip: Slip | None = None,
                  t_end: float = 1.0, kernel: str = "auto", table_nodes: int = TABLE_NODES,
                  sources=()) -> BearingSystem:
     """Assemble the bearing system (module docstring) for one operating point.
@@ -692,8 +711,8 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
         raise InputError("balls", balls, "one of " + ", ".join(BALLS))
     if kernel not in KERNELS:
         raise InputError("kernel", kernel, "one of " + ", ".join(KERNELS))
-    if housing is not None and not isinstance(housing, Housing):
-        raise InputError("housing", housing, "a Housing or None")
+    if housing is not None and not isinstance(housing, (Housing, Structure)):
+        raise InputError("housing", housing, "a Housing, a Structure or None")
     if slip is not None and not isinstance(slip, Slip):
         raise InputError("slip", slip, "a Slip or None")
     shaft_hz = number("rpm", shaft_hz, "a positive shaft speed [Hz]", low=0.0, strict=True)
@@ -751,6 +770,7 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
     grouped = [blk for tables in group for blk in tables]  # ball 0's, then ball 1's, ...
     size = kr.HEADER + sum(kr.BLOCK_HEAD + 4 * blk.table.rel_angle.size for blk in blocks + grouped)
     size += slip_tab.size if slip_tab is not None else 0
+    size += 3 * len(housing.modes) if housing is not None else 0
     p = np.zeros(size)
     p[kr.P_NB] = nb
     p[kr.P_WC] = omega_c
@@ -778,11 +798,6 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
     p[kr.P_FY] = fy
     p[kr.P_INERTIAL] = 1.0 if balls == "inertial" else 0.0
     p[kr.P_RATIO] = omega_c / omega_s
-    if housing is not None:
-        p[kr.P_HOUS] = 1.0
-        p[kr.P_IMP] = 1.0 / housing.mass
-        p[kr.P_KP] = housing.stiffness
-        p[kr.P_CP] = housing.damping
     p[kr.P_NDEF] = len(blocks)
     p[kr.P_NBT] = nbt
     o = kr.HEADER
@@ -800,6 +815,11 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
         p[kr.P_TINV] = 1.0 / slip_dt
         p[kr.P_TOFF] = o
         p[o:o + slip_tab.size] = slip_tab.ravel()
+        o += slip_tab.size
+    if housing is not None:  # the mode table, a row [1 / m_k, k_k, c_k] per mode
+        p[kr.P_HOUS] = len(housing.modes)
+        p[kr.P_MOFF] = o
+        p[o:o + 3 * len(housing.modes)] = [v for m in housing.modes for v in (1.0 / m.mass, m.stiffness, m.damping)]
     chosen = kr.rhs_general if kernel == "general" else kr.choose(balls == "inertial", housing is not None,
                                                                  slip is not None, nbt > 0)
     return BearingSystem(

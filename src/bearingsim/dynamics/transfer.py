@@ -384,7 +384,7 @@ def housing_force_of(result) -> np.ndarray:
     """
     from bearingsim.bearing.geometry import BallBearing
     from bearingsim.dynamics.slip import Slip
-    from bearingsim.dynamics.structure import Housing
+    from bearingsim.dynamics.structure import structure_from_dict
     from bearingsim.dynamics.system import build_system
 
     inp = result.inputs
@@ -396,6 +396,6 @@ def housing_force_of(result) -> np.ndarray:
         axial_preload=op["axial_preload"], radial_load=op["radial_load"], radial_load_angle=op["radial_load_angle"],
         unbalance_force=op["unbalance_amplitude"], gravity=op["gravity"], cage_angle0=op["cage_angle0"],
         contact=o["contact"], balls=o["balls"], damping=o["damping"], clearance=o["clearance"],
-        housing=Housing(**o["housing"]) if o.get("housing") else None,
+        housing=structure_from_dict(o["housing"]) if o.get("housing") else None,
         slip=Slip(**o["slip"]) if o.get("slip") else None, t_end=o["duration"] + 1.0)
     return housing_force(system, result.time, result.acceleration)
