@@ -76,21 +76,30 @@ def cwru_defaults(name: str) -> dict:
     return out
 
 
-def resolve_options(flags: dict, config: str | None) -> tuple[dict, dict]:
-    """(model options in SI, CLI keys): defaults < CWRU condition (``cwru``) < config file < flags."""
+def resolve_options(flags: dict, config: str | None, rig=None) -> tuple[dict, dict]:
+    """(model options in SI, CLI keys): defaults < CWRU condition (``cwru``) < rig file (``rig``,
+    a :class:`bearingsim.calibration.rig.Rig`) < config file < flags."""
     cfg, cfg_cli = _read_config(config)
     cli = {k: flags.get(k) if flags.get(k) is not None else cfg_cli.get(k) for k in CLI_KEYS}
     base = cwru_defaults(cli["cwru"]) if cli["cwru"] else {}
     given = {k: v for k, v in flags.items() if k in SCHEMA}
-    return resolve(base, cfg, given), cli
+    rig_options = rig.options if rig is not None else {}
+    o = resolve(base, rig_options, cfg, given, where="rig." if rig_options else "")
+    if rig is not None and o["housing"]:
+        raise InputError("housing", True, "false with --rig (the rig file's modes carry the outer race)")
+    return o, cli
 
 
-def run_from_options(o: dict, *, progress: bool = False):
-    """Run the simulation that resolved options describe (:func:`bearingsim.options.build_run`)."""
+def run_from_options(o: dict, *, progress: bool = False, structure=None):
+    """Run the simulation that resolved options describe (:func:`bearingsim.options.build_run`),
+    on a rig's ``structure`` (:class:`bearingsim.dynamics.structure.Structure`) if given."""
     from bearingsim.dynamics.simulate import simulate
 
     run = build_run(o)
-    return simulate(run.bearing, run.operating, run.defect, progress=progress, **run.options)
+    options = dict(run.options)
+    if structure is not None:
+        options["housing"] = structure
+    return simulate(run.bearing, run.operating, run.defect, progress=progress, **options)
 
 
 def summary(result, out: str | None) -> dict:
@@ -149,10 +158,15 @@ def _cli(name, *flags, help, kind=str, default=None):
 
 def simulate_cmd(**kw) -> None:
     """Simulate a ball bearing, healthy or with defects, and save the vibration."""
-    o, cli = resolve_options(kw, kw["config"])
+    rig = None
+    if kw["rig"] is not None:
+        from bearingsim.calibration.rig import read_rig
+
+        rig = read_rig(kw["rig"])
+    o, cli = resolve_options(kw, kw["config"], rig)
     o.update(cli)
     # Everything about the outputs is checked before the simulation runs (issue 15).
-    inputs = [kw["config"]] + ([o["bearing"]] if o["bearing"] and Path(o["bearing"]).suffix == ".toml" else [])
+    inputs = [kw["config"], kw["rig"]] + ([o["bearing"]] if o["bearing"] and Path(o["bearing"]).suffix == ".toml" else [])
     for key, suffix in (("out", ".tmp"), ("plot", ".png")):
         if o[key] is not None:
             check_output(o[key], key, inputs=inputs, suffix=suffix)
@@ -163,7 +177,7 @@ def simulate_cmd(**kw) -> None:
         raise InputError("plot", o["plot"], "a file name ending in .png")
     if o["out"] is not None and o["plot"] is not None and Path(o["out"]).resolve() == Path(o["plot"]).resolve():
         raise InputError("plot", o["plot"], "a file other than --out")
-    result = run_from_options(o, progress=kw["progress"])
+    result = run_from_options(o, progress=kw["progress"], structure=rig.structure if rig is not None else None)
     if o["out"] is not None:
         result.save(o["out"])
     if o["plot"] is not None:
@@ -208,6 +222,7 @@ simulate_cmd.__signature__ = inspect.Signature(
         _cli("plot", "--plot", help="PNG with a time window and the spectrum."),
         _cli("cwru", "--cwru", help="CWRU condition, e.g. cwru-or007-6, cwru-ir007@1hp (sets defaults)."),
         _cli("config", "--config", help="TOML file with any of these options (keys as the flags, - or _)."),
+        _cli("rig", "--rig", help="Rig file from bearingsim calibrate: bearing, structure, sensor, noise, loads."),
         _cli("progress", "--progress", help="Show a progress bar.", kind=bool, default=False),
         _cli("json_out", "--json", help="Machine-readable summary.", kind=bool, default=False)])
 

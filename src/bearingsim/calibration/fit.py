@@ -1,0 +1,378 @@
+"""Fitting a rig's unknown parameters to its measured records (``bearingsim calibrate``).
+
+What is fitted
+--------------
+theta = the structural modes carrying the outer race (frequency f_k, damping ratio zeta_k, modal
+mass m_k for k = 1..K; :class:`bearingsim.dynamics.structure.Structure`, two-way coupled), the
+acquisition noise floor n [m/s^2/sqrt(Hz)] (white, the same for every record whatever its
+fault) and the races' roughness r [m rms] (:class:`bearingsim.dynamics.sources.Roughness`).
+Everything else comes from the config: bearing, loads, contact damping rule, the records'
+conditions (speed, fault type, size, position). The sensor's sensitivity is taken as calibrated
+(gain 1): with the modes free it is nearly degenerate with the modal masses.
+
+The objective is the log power spectral density of each record in the fitted band,
+10 log10 PSD_sim(f) - 10 log10 PSD_meas(f) [dB] at every Welch bin, both smoothed over
+:data:`SMOOTH_BINS` bins (the simulation is short: its Welch estimate has few averages), with a
+soft-L1 loss of scale :data:`LOSS_SCALE_DB` so that lines the model does not produce (motor
+tones, mains harmonics) pull little.
+
+How (a fixed point of a one-way-linearised fit)
+-----------------------------------------------
+Simulating every record for every trial theta would cost minutes per Jacobian. The structure is
+linear: the seat's acceleration is A(f) = H(f; theta) F_o(f), H the modal accelerance at the seat
+(Ewins 2000, Ch. 2), F_o the force the balls put on the outer race. So each pass
+
+1. simulates every record with the current theta_i (the two-way model, noise-free), giving its
+   seat-acceleration PSD S_j(f);
+2. fits theta by ``scipy.optimize.least_squares`` to the model
+   PSD_j(f; theta) = |H(f; theta)|^2 / |H(f; theta_i)|^2 S_j(f) c_j(r) + n^2,
+   i.e. the structure's effect on F_o held fixed at theta_i's (c_j = (r / r_i)^2 for a healthy
+   record, whose dynamic force is the roughness's, linear in its amplitude; 1 for a faulty one);
+3. repeats with theta_{i+1}, until theta moves by less than :data:`CONVERGED` (relative) or the
+   config's pass count is reached.
+
+At a fixed point the linearised model equals the two-way simulation at theta, so the fit is
+that of the full model; the passes account for the coupling (a light mode changes F_o).
+Deterministic: seeded sources, a deterministic solver and optimiser.
+
+Uncertainty: from the last pass's Jacobian J (in ln theta), cov = s^2 (J^T J)^-1 with
+s^2 = sum(res^2) / (N - p), times :data:`SMOOTH_BINS` because the smoothed bins are not
+independent (Bates & Watts, Nonlinear Regression Analysis, 1988, Sect. 2.3, the linear
+approximation); it is the spread the data allow around this optimum, not a bound on the
+model's error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bearingsim.calibration.config import CalibrationConfig, RecordSpec
+from bearingsim.errors import InputError
+
+#: Welch segment [samples] at the comparison rate: 1024 at 12 kHz is 11.7 Hz per bin, and 0.5 s
+#: of simulation gives 10 averages (50 % overlap).
+NPERSEG = 1024
+#: Running-mean width over the Welch bins of both spectra [bins].
+SMOOTH_BINS = 5
+#: Soft-L1 scale of the spectral residuals [dB]: a residual well above it counts linearly.
+LOSS_SCALE_DB = 3.0
+#: A pass is the last when no fitted parameter moves by more than this (relative) [-].
+CONVERGED = 0.02
+#: The simulated output's channel: the accelerometer at 12 o'clock reads y.
+CHANNEL = 1
+
+BOUNDS = {"zeta": (0.003, 0.3), "gain": 1000.0, "noise": (1e-7, 1e-2), "roughness": (1e-11, 2e-6)}
+
+
+@dataclass
+class Measured:
+    """A record as the fit sees it: the samples in m/s^2 at the comparison rate and its
+    condition's run options (SI values, :func:`bearingsim.options.resolve`)."""
+
+    spec: RecordSpec
+    samples: np.ndarray
+    shaft_hz: float
+    values: dict
+    psd: np.ndarray = field(repr=False, default=None)
+
+
+def load_record(spec: RecordSpec, fs: float):
+    """(samples [m/s^2] at ``fs``, shaft speed [Hz]) of a record; InputError if its unit or
+    speed is unknown."""
+    from bearingsim.analysis.compare import unit_scale
+    from bearingsim.dynamics.sensor import resample
+    from bearingsim.files import read_signal
+
+    if not spec.file.is_file():
+        raise InputError(f"record {spec.label}.file", str(spec.file), "an existing record file")
+    sig = read_signal(spec.file, fs=spec.fs, channel=spec.channel)
+    units = spec.units or sig.units
+    scale = unit_scale(units) if units else None
+    if scale is None:
+        raise InputError(f"record {spec.label}.units", units, "an acceleration unit (g, m/s^2); say units = \"g\"")
+    x = np.asarray(sig.samples, dtype=float) * scale
+    if sig.fs != fs:
+        x, got = resample(x, sig.fs, fs)
+        if abs(got - fs) > 1e-9 * fs:
+            raise InputError(f"record {spec.label}.fs", sig.fs, f"a rate resampled exactly to {fs:g} Hz")
+    shaft = sig.shaft_hz
+    if "rpm" in spec.run:
+        from bearingsim.options import SCHEMA
+
+        shaft = SCHEMA["rpm"].parse(spec.run["rpm"])
+    if shaft is None:
+        raise InputError(f"record {spec.label}.rpm", None, "the record's speed (the file stores none)")
+    return x - x.mean(), float(shaft)
+
+
+def psd(x, fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """(f, one-sided Welch PSD (Hann, NPERSEG, 50 % overlap; Welch 1967), smoothed over
+    SMOOTH_BINS) [Hz, (m/s^2)^2/Hz]."""
+    import scipy.ndimage
+    import scipy.signal
+
+    f, p = scipy.signal.welch(np.asarray(x, dtype=float), fs, nperseg=NPERSEG, detrend="constant")
+    return f, scipy.ndimage.uniform_filter1d(p, SMOOTH_BINS, mode="nearest")
+
+
+def accelerance(f, modes) -> np.ndarray:
+    """Seat-to-sensor accelerance sum_k g_k (-omega^2 / m_k) / (omega_k^2 - omega^2 +
+    2 i zeta_k omega_k omega) of (f_k, zeta_k, m_k, g_k) tuples (Ewins 2000, Ch. 2;
+    dynamics/structure.py) [m/s^2 / N]."""
+    w = 2 * np.pi * np.asarray(f, dtype=float)
+    h = np.zeros(w.shape, dtype=complex)
+    for fk, zk, mk, gk in modes:
+        wk = 2 * math.pi * fk
+        h += gk * (-w**2 / mk) / (wk**2 - w**2 + 2j * zk * wk * w)
+    return h
+
+
+@dataclass(frozen=True)
+class Theta:
+    """The fitted parameters (module docstring) and the modes' fixed seat masses."""
+
+    frequencies: tuple
+    zetas: tuple
+    gains: tuple
+    noise: float
+    roughness: float
+    masses: tuple
+
+    def vector(self) -> np.ndarray:
+        """[ln f_k, ln zeta_k, g_k, ln n, ln r]: logarithms of the positive parameters; the
+        gains keep their sign (a mode may move the sensor against the seat)."""
+        return np.r_[np.log(self.frequencies), np.log(self.zetas), self.gains, math.log(self.noise),
+                     math.log(self.roughness)]
+
+    def with_vector(self, v) -> "Theta":
+        v = np.asarray(v, dtype=float)
+        k = len(self.frequencies)
+        return Theta(tuple(np.exp(v[:k])), tuple(np.exp(v[k:2 * k])), tuple(v[2 * k:3 * k]), float(np.exp(v[3 * k])),
+                     float(np.exp(v[3 * k + 1])), self.masses)
+
+    @property
+    def modes(self) -> list[tuple]:
+        """(f_k, zeta_k, m_k, g_k) per mode."""
+        return list(zip(self.frequencies, self.zetas, self.masses, self.gains))
+
+    @property
+    def seat_modes(self) -> list[tuple]:
+        """The same modes read at the seat (g = 1)."""
+        return [(f, z, m, 1.0) for f, z, m, _ in self.modes]
+
+    def structure(self):
+        from bearingsim.dynamics.structure import Structure
+
+        return Structure.from_modes(list(self.frequencies), list(self.masses), list(self.zetas), list(self.gains))
+
+    def names(self) -> list[str]:
+        k = len(self.frequencies)
+        return ([f"mode{i + 1}.frequency" for i in range(k)] + [f"mode{i + 1}.damping_ratio" for i in range(k)]
+                + [f"mode{i + 1}.sensor_gain" for i in range(k)] + ["noise_density", "roughness_rms"])
+
+
+def record_values(cfg: CalibrationConfig, spec: RecordSpec, shaft_hz: float) -> dict:
+    """The SI option values of a record's run: the config's rig options, then the record's
+    condition, its speed the measured one."""
+    from bearingsim.options import resolve
+
+    run = {k: v for k, v in spec.run.items() if k != "rpm"}
+    return resolve(cfg.rig_options, run, {"rpm": shaft_hz * 60.0, "duration": cfg.duration,
+                                          "discard": cfg.discard, "fs": cfg.fs})
+
+
+def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seed: int = 0, progress: bool = False):
+    """The rig's signal for one record's condition at theta [m/s^2] at the output rate: the
+    two-way model's seat acceleration (y), plus the noise floor when ``noise``."""
+    from bearingsim.dynamics.sensor import Sensor
+    from bearingsim.dynamics.simulate import simulate
+    from bearingsim.options import build_run
+
+    v = dict(values)
+    v["roughness_rms"] = theta.roughness
+    v["housing"] = False
+    run = build_run(v)
+    opts = dict(run.options)
+    opts["housing"] = theta.structure()
+    opts["sensor"] = Sensor(noise_density=theta.noise, seed=seed) if noise else None
+    r = simulate(run.bearing, run.operating, run.defect, progress=progress, **opts)
+    if noise:
+        return np.asarray(r.sensor)
+    return np.asarray(r.housing_acceleration[:, CHANNEL])
+
+
+def initial_theta(cfg: CalibrationConfig, records: list[Measured]) -> Theta:
+    """Start: the K most prominent resonances of the faulty records' spectra (their impacts ring
+    the structure; :func:`bearingsim.analysis.signature.resonance_peaks`), 1 kg each, a noise
+    floor at 0.3 x :func:`noise_ceiling`, and 20 nm roughness."""
+    from bearingsim.analysis.signature import resonance_peaks
+
+    lo, hi = cfg.band
+    faulty = [r for r in records if r.spec.fault != "none"] or records
+    found: list = []
+    for r in faulty:
+        found += resonance_peaks(r.samples, cfg.fs, n=cfg.n_modes + 2, f_min=lo, f_max=hi)
+    found.sort(key=lambda p: -p.prominence_db)
+    freqs: list[float] = []
+    zetas: list[float] = []
+    for p in found:  # distinct resonances: 5 % apart at least
+        if all(abs(p.freq - f) > 0.05 * f for f in freqs):
+            freqs.append(float(p.freq))
+            z = p.zeta_fit if p.zeta_fit and math.isfinite(p.zeta_fit) else 0.03
+            zetas.append(float(np.clip(z, 0.01, 0.1)))
+        if len(freqs) == cfg.n_modes:
+            break
+    while len(freqs) < cfg.n_modes:  # too few peaks: spread the rest over the band
+        f = lo * (hi / lo) ** ((len(freqs) + 0.5) / cfg.n_modes)
+        freqs.append(f)
+        zetas.append(0.03)
+    order = np.argsort(freqs)
+    noise = 0.3 * noise_ceiling(records, cfg.band)
+    return Theta(tuple(np.asarray(freqs)[order]), tuple(np.asarray(zetas)[order]), (1.0,) * cfg.n_modes,
+                 float(np.clip(noise, *BOUNDS["noise"])), 20e-9, (cfg.seat_mass,) * cfg.n_modes)
+
+
+def noise_ceiling(records: list[Measured], band) -> float:
+    """The highest noise floor the records allow: a white floor the same for every record
+    cannot exceed the lowest PSD level any of them shows in the band [m/s^2/sqrt(Hz)]."""
+    lo, hi = band
+    return math.sqrt(min(float(np.min(r.psd[1][(r.psd[0] >= lo) & (r.psd[0] <= hi)])) for r in records))
+
+
+def _bounds(cfg: CalibrationConfig, k: int, noise_max: float) -> tuple[np.ndarray, np.ndarray]:
+    lo, hi = cfg.band
+    g = BOUNDS["gain"]
+    low = np.r_[np.log([0.8 * lo] * k), np.log([BOUNDS["zeta"][0]] * k), [-g] * k, math.log(BOUNDS["noise"][0]),
+                math.log(BOUNDS["roughness"][0])]
+    high = np.r_[np.log([1.1 * hi] * k), np.log([BOUNDS["zeta"][1]] * k), [g] * k, math.log(noise_max),
+                 math.log(BOUNDS["roughness"][1])]
+    return low, high
+
+
+@dataclass
+class Calibration:
+    """What :func:`calibrate` found: theta, its uncertainty, the residuals per record and pass."""
+
+    theta: Theta
+    sigma_ln: dict  # parameter name -> standard deviation of its logarithm [-]
+    passes: list  # per pass: theta and the objective
+    records: list  # per record: label, fault, rms measured / simulated, residual, ...
+    frequency: np.ndarray
+    spectra: list  # per record: (measured PSD, fitted PSD) on ``frequency``
+    band: tuple
+
+
+def _fit_pass(cfg, records, sims, theta0: Theta):
+    """One linearised fit (module docstring, step 2) around theta0, whose simulations are
+    ``sims`` (seat-acceleration PSDs)."""
+    import scipy.optimize
+
+    f = records[0].psd[0]
+    lo, hi = cfg.band
+    sel = (f >= lo) & (f <= hi)
+    fb = f[sel]
+    k = cfg.n_modes
+    h0 = np.abs(accelerance(fb, theta0.seat_modes)) ** 2  # what the simulations recorded: the seat
+    meas_db = [10 * np.log10(r.psd[1][sel]) for r in records]
+    healthy = [r.spec.fault == "none" for r in records]
+    s_sel = [s[sel] for s in sims]
+
+    def model(v):
+        th = theta0.with_vector(v)
+        ratio = np.abs(accelerance(fb, th.modes)) ** 2 / h0
+        rough = (th.roughness / theta0.roughness) ** 2
+        return [ratio * s * (rough if hl else 1.0) + th.noise**2 for s, hl in zip(s_sel, healthy)]
+
+    def residuals(v):
+        return np.concatenate([10 * np.log10(p) - m for p, m in zip(model(v), meas_db)])
+
+    low, high = _bounds(cfg, k, noise_ceiling(records, cfg.band))
+    x0 = np.clip(theta0.vector(), low + 1e-9, high - 1e-9)
+    sol = scipy.optimize.least_squares(residuals, x0, bounds=(low, high), loss="soft_l1", f_scale=LOSS_SCALE_DB,
+                                       x_scale=1.0, max_nfev=400)
+    th = theta0.with_vector(sol.x)
+    n, p = sol.fun.size, sol.x.size
+    s2 = float(np.sum(sol.fun**2)) / max(n - p, 1) * SMOOTH_BINS
+    try:
+        cov = np.linalg.pinv(sol.jac.T @ sol.jac) * s2
+        sig = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    except np.linalg.LinAlgError:
+        sig = np.full(p, np.nan)
+    return th, dict(zip(th.names(), sig.tolist())), float(np.sqrt(np.mean(sol.fun**2))), model(sol.x), fb
+
+
+def calibrate(cfg: CalibrationConfig, *, progress: bool = False) -> Calibration:
+    """Fit the rig (module docstring). ``progress``: a bar over the simulations."""
+    from tqdm import tqdm
+
+    records = []
+    for spec in cfg.records:
+        x, shaft = load_record(spec, cfg.fs)
+        m = Measured(spec, x, shaft, {})
+        m.values = record_values(cfg, spec, shaft)
+        m.psd = psd(x, cfg.fs)
+        records.append(m)
+    theta = initial_theta(cfg, records)
+    passes = []
+    bar = tqdm(total=cfg.iterations * len(records) + len(records), desc="calibrate", unit="run", disable=not progress)
+    sigma: dict = {}
+    for it in range(cfg.iterations):
+        sims = []
+        for r in records:
+            sims.append(psd(simulate_record(r.values, theta), cfg.fs)[1])
+            bar.update()
+        new, sigma, obj, _, _ = _fit_pass(cfg, records, sims, theta)
+        moved = float(np.max(np.abs(new.vector() - theta.vector())))
+        passes.append({"pass": it + 1, "objective_db": obj, "moved": moved, "theta": _theta_dict(new)})
+        theta = new
+        if moved < CONVERGED:
+            break
+    # the fitted rig simulated in full (noise included) for the residuals it really gives
+    out = []
+    spectra = []
+    f = records[0].psd[0]
+    for r in records:
+        sim = simulate_record(r.values, theta, noise=True)
+        bar.update()
+        fs_, ps = psd(sim, cfg.fs)
+        spectra.append((r.psd[1], ps))
+        out.append(compare_record(r.spec, r.samples, sim, cfg, r.values, r.shaft_hz, f, r.psd[1], ps))
+    bar.close()
+    return Calibration(theta, sigma, passes, out, f, spectra, cfg.band)
+
+
+def _theta_dict(th: Theta) -> dict:
+    return {"modes": [{"frequency": f, "damping_ratio": z, "mass": m, "sensor_gain": g} for f, z, m, g in th.modes],
+            "noise_density": th.noise, "roughness_rms": th.roughness}
+
+
+FAMILY = {"outer": "bpfo", "inner": "bpfi", "ball": "2xbsf", "none": "bpfo"}
+
+
+def compare_record(spec: RecordSpec, measured, simulated, cfg: CalibrationConfig, values: dict, shaft_hz: float,
+                   f, p_meas, p_sim) -> dict:
+    """Measured against simulated for one record: rms within the band's upper edge, the fault
+    family's squared-envelope harmonics 1-3 (:func:`bearingsim.analysis.signature.signature`),
+    and the spectral residual in the fitted band [dB]."""
+    from bearingsim.analysis.signature import signature
+    from bearingsim.bearing.catalog import get_bearing
+
+    bearing = get_bearing(values["bearing"]) if isinstance(values["bearing"], str) else values["bearing"]
+    fam = FAMILY[spec.fault]
+    f_max = cfg.band[1]
+    sm = signature(measured, cfg.fs, bearing=bearing, shaft_hz=shaft_hz, family=fam, f_max=f_max)
+    ss = signature(simulated, cfg.fs, bearing=bearing, shaft_hz=shaft_hz, family=fam, f_max=f_max)
+    lo, hi = cfg.band
+    sel = (f >= lo) & (f <= hi)
+    res = 10 * np.log10(p_sim[sel]) - 10 * np.log10(p_meas[sel])
+    hm, hs = sm.harmonics.level_db, ss.harmonics.level_db
+    return {"label": spec.label, "fault": spec.fault, "rpm": shaft_hz * 60.0, "family": fam,
+            "rms_measured": sm.rms_band, "rms_simulated": ss.rms_band,
+            "rms_db": 20 * math.log10(ss.rms_band / sm.rms_band),
+            "envelope_measured_db": [float(v) for v in hm], "envelope_simulated_db": [float(v) for v in hs],
+            "envelope_db": [float(a - b) for a, b in zip(hs, hm)],
+            "spectrum_residual_db": float(np.sqrt(np.mean(res**2))),
+            "spectrum_median_db": float(np.median(res))}

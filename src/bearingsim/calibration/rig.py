@@ -1,0 +1,117 @@
+"""A calibrated rig: the option values of ``bearingsim simulate`` that describe the rig (bearing,
+loads, damping, sensor noise floor, roughness, rates) and the structural modes carrying the
+outer race (:class:`bearingsim.dynamics.structure.Structure`), as one TOML file.
+
+Layout (written by ``bearingsim calibrate``, read by ``bearingsim simulate --rig``)::
+
+    [rig]
+    name = "..."
+    bearingsim_version = "..."
+    [rig.options]            # simulate's option names, values with units
+    bearing = "skf-6205-2rs-jem"
+    noise-density = 1.1e-05
+    ...
+    [[rig.modes]]            # two-way coupled modes at the bearing seat
+    frequency = 2741.2       # [Hz]
+    damping_ratio = 0.041    # [-]
+    mass = 0.52              # [kg]
+    sensor_gain = 1.0        # [-]
+    [rig.fit]                # what the calibration measured (read by people, not by simulate)
+
+A rig file may be written by hand too: only ``[rig.options]`` and ``[[rig.modes]]`` are read.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from bearingsim.dynamics.structure import Structure, StructuralMode
+from bearingsim.errors import InputError
+from bearingsim.options import canonical
+
+#: Options a rig file may not set: they describe a run (its operating point and defect), which
+#: the command line gives (issue 13: "the rig file supplies bearing, structure, sensor, noise and
+#: loads; the command line gives the operating point and defect").
+RUN_ONLY = ("rpm", "fault", "defect_width", "defect_depth", "defect_angle", "ball", "spin_angle", "housing",
+            "housing_mass", "housing_stiffness", "housing_damping", "duration", "discard")
+
+
+@dataclass(frozen=True)
+class Rig:
+    """A rig: simulate's option values (raw, with units) and the structure's modes."""
+
+    name: str
+    options: dict
+    structure: Structure
+    fit: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for key in self.options:
+            name = canonical(key)
+            if name is None:
+                raise InputError(f"rig.options.{key}", self.options[key], "an option of bearingsim simulate")
+            if name in RUN_ONLY:
+                raise InputError(f"rig.options.{key}", self.options[key],
+                                 "a rig option, not a run's (" + ", ".join(n.replace("_", "-") for n in RUN_ONLY)
+                                 + " come from the command line)")
+
+    def to_toml(self) -> str:
+        import tomli_w
+
+        from bearingsim import __version__
+
+        doc = {"rig": {"name": self.name, "bearingsim_version": __version__, "options": dict(self.options),
+                       "modes": [m.to_dict() for m in self.structure.modes]}}
+        if self.fit:
+            doc["rig"]["fit"] = _plain(self.fit)
+        return tomli_w.dumps(doc)
+
+
+def _plain(obj):
+    """A structure of dicts, lists, str, int, float, bool that TOML can hold (None dropped)."""
+    if isinstance(obj, dict):
+        return {str(k): _plain(v) for k, v in obj.items() if v is not None}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj if v is not None]
+    if hasattr(obj, "item"):  # numpy scalar
+        return obj.item()
+    return obj
+
+
+def read_rig(path) -> Rig:
+    """The rig of a rig file (module docstring); a one-line InputError names what is wrong."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("rig", str(path), "an existing rig TOML file (bearingsim calibrate writes one)")
+    try:
+        data = tomllib.loads(p.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError("rig", str(path), f"a valid TOML file ({exc})") from exc
+    rig = data.get("rig")
+    if not isinstance(rig, dict):
+        raise InputError("rig", str(path), "a file with a [rig] table")
+    options = rig.get("options", {})
+    if not isinstance(options, dict):
+        raise InputError("rig.options", options, "a table of simulate options")
+    modes = rig.get("modes")
+    if not isinstance(modes, list) or not modes:
+        raise InputError("rig.modes", modes, "a list [[rig.modes]] of {frequency, damping_ratio, mass}")
+    structure = Structure(tuple(StructuralMode.from_dict(m) if isinstance(m, dict)
+                                else _bad_mode(m) for m in modes))
+    bearing = options.get("bearing")
+    if isinstance(bearing, str) and bearing.lower().endswith(".toml") and not Path(bearing).is_absolute():
+        options = {**options, "bearing": str(p.parent / bearing)}  # relative to the rig file
+    return Rig(str(rig.get("name", p.stem)), dict(options), structure, dict(rig.get("fit", {})))
+
+
+def _bad_mode(m):
+    raise InputError("rig.modes", m, "tables {frequency, damping_ratio, mass}")
+
+
+def write_rig(rig: Rig, path) -> None:
+    """Write a rig file atomically (temp file + rename)."""
+    from bearingsim._files import atomic_write_text
+
+    atomic_write_text(path, rig.to_toml())
