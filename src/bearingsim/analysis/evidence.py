@@ -27,7 +27,8 @@ One method for every record (docs/analysis.md, "Diagnosis"):
    Nothing is tuned to records: the thresholds are a false-alarm probability and the physics of
    the comb.
 4. **Explaining away.** Shaft and mains harmonics (multiples of a fundamental known to
-   EXACT_TOLERANCE) and every fault of every
+   EXACT_TOLERANCE; each harmonic also claims the further peaks inside its window, one line split
+   by speed wander: :func:`smeared_peaks`) and every fault of every
    bearing on the shaft compete for the peaks: sources are taken strongest first, and each
    claims its lines before the next is scored again on the lines left.
 """
@@ -190,6 +191,7 @@ class CombMatch:
     harmonics: tuple  # harmonic numbers found
     lines: tuple  # peak indices of those harmonics
     sidebands: tuple  # (peak index, harmonic, order j)
+    spread: tuple = ()  # (peak index, harmonic): further peaks of an exact harmonic (smeared_peaks)
 
 
 @dataclass(frozen=True)
@@ -228,7 +230,7 @@ class SourceEvidence:
     def peak_indices(self) -> list[int]:
         out = []
         for m in self.matches:
-            out += list(m.lines) + [i for i, _, _ in m.sidebands]
+            out += list(m.lines) + [i for i, _, _ in m.sidebands] + [i for i, _ in m.spread]
         return out
 
     @property
@@ -238,6 +240,35 @@ class SourceEvidence:
     @property
     def n_sidebands(self) -> int:
         return sum(len(m.sidebands) for m in self.matches)
+
+
+def smeared_peaks(peaks: PeakSet, f0: float, k_max: int, free: np.ndarray, taken) -> tuple:
+    """Further free peaks inside the window k f0 (1 +- EXACT_TOLERANCE) of each exact harmonic k.
+
+    The fundamental of an exact comb (shaft, mains) is known to EXACT_TOLERANCE, and the machine's
+    speed wanders by the order of that during a record (the shaft line of CWRU 302-307 moves by
+    0.03-0.14 % between quarters of the record): the k-th harmonic is spread over
+    k f0 EXACT_TOLERANCE either side of its nominal place (0.48 Hz, five bins of a 10 s record,
+    at 16 fr of 1800 rpm; plus MATCH_BINS, the accuracy of a peak's frequency), and a 10 s record
+    resolves that spread into several peaks. They are
+    all the one harmonic; only the nearest counts as its line (its evidence), the others are
+    claimed without evidence so that no fault comb takes them. (Without this, a ball comb of the
+    6203, whose 2xBSF = 3.987 fr lies 0.3 % from 4 fr, collected the split halves of even shaft
+    harmonics 16-26 in CWRU 302.) Returns ((peak index, k), ...).
+    """
+    if peaks.size == 0 or k_max < 1:
+        return ()
+    taken = set(int(i) for i in taken)
+    out = []
+    for k in range(1, k_max + 1):
+        c = k * f0
+        w = c * EXACT_TOLERANCE + MATCH_BINS * peaks.df
+        lo, hi = np.searchsorted(peaks.freq, [c - w, c + w])
+        for i in range(lo, hi):
+            if free[i] and i not in taken:
+                out.append((int(i), k))
+                taken.add(int(i))
+    return tuple(out)
 
 
 def comb_scores(peaks: PeakSet, comb: Comb, f_max: float, free: np.ndarray, *, tolerance: float,
@@ -312,8 +343,11 @@ def comb_scores(peaks: PeakSet, comb: Comb, f_max: float, free: np.ndarray, *, t
     hit = lines[0] >= 0
     if not hit.any():
         return scores, empty
+    spread = ()
+    if exact:
+        spread = smeared_peaks(peaks, comb.f0, int(k_cap[0]), free, lines[0][hit])
     match = CombMatch(comb.label, float(slips[best[0]]), tuple(int(k) for k in ks[hit]),
-                      tuple(int(i) for i in lines[0][hit]), tuple(side0))
+                      tuple(int(i) for i in lines[0][hit]), tuple(side0), spread)
     return scores, match
 
 
