@@ -44,6 +44,7 @@ model's error.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -184,9 +185,11 @@ def record_values(cfg: CalibrationConfig, spec: RecordSpec, shaft_hz: float) -> 
                                           "discard": cfg.discard, "fs": cfg.fs})
 
 
-def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seed: int = 0, progress: bool = False):
-    """The rig's signal for one record's condition at theta [m/s^2] at the output rate: the
-    two-way model's seat acceleration (y), plus the noise floor when ``noise``."""
+def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seat: bool = False, seed: int = 0,
+                    progress: bool = False):
+    """The rig's signal for one record's condition at theta [m/s^2] at the output rate: what the
+    sensor reads (sum_k g_k q_k'', y), plus the noise floor when ``noise``; or, with ``seat``,
+    the seat's own acceleration (what a fit pass divides by the seat accelerance)."""
     from bearingsim.dynamics.sensor import Sensor
     from bearingsim.dynamics.simulate import simulate
     from bearingsim.options import build_run
@@ -197,11 +200,9 @@ def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seed: in
     run = build_run(v)
     opts = dict(run.options)
     opts["housing"] = theta.structure()
-    opts["sensor"] = Sensor(noise_density=theta.noise, seed=seed) if noise else None
+    opts["sensor"] = None if seat else Sensor(noise_density=theta.noise if noise else None, seed=seed)
     r = simulate(run.bearing, run.operating, run.defect, progress=progress, **opts)
-    if noise:
-        return np.asarray(r.sensor)
-    return np.asarray(r.housing_acceleration[:, CHANNEL])
+    return np.asarray(r.housing_acceleration[:, CHANNEL] if seat else r.sensor)
 
 
 def initial_theta(cfg: CalibrationConfig, records: list[Measured]) -> Theta:
@@ -236,10 +237,22 @@ def initial_theta(cfg: CalibrationConfig, records: list[Measured]) -> Theta:
 
 
 def noise_ceiling(records: list[Measured], band) -> float:
-    """The highest noise floor the records allow: a white floor the same for every record
-    cannot exceed the lowest PSD level any of them shows in the band [m/s^2/sqrt(Hz)]."""
+    """The highest noise floor the records allow [m/s^2/sqrt(Hz)]: a white floor the same for
+    every record cannot exceed the lowest PSD any of them shows in the band, allowing for that
+    minimum's own estimation spread: a smoothed Welch bin is chi-squared with about
+    2 x averages x SMOOTH_BINS degrees of freedom (Welch 1967; overlap ignored), so its lowest
+    of n bins falls to the 1/n quantile of chi2(dof)/dof of the true level."""
+    import scipy.stats
+
     lo, hi = band
-    return math.sqrt(min(float(np.min(r.psd[1][(r.psd[0] >= lo) & (r.psd[0] <= hi)])) for r in records))
+    ceiling = math.inf
+    for r in records:
+        sel = (r.psd[0] >= lo) & (r.psd[0] <= hi)
+        averages = max(1, (r.samples.size - NPERSEG) // (NPERSEG // 2) + 1)
+        dof = 2 * averages * SMOOTH_BINS
+        q = scipy.stats.chi2.ppf(1.0 / sel.sum(), dof) / dof
+        ceiling = min(ceiling, float(np.min(r.psd[1][sel])) / q)
+    return math.sqrt(ceiling)
 
 
 def _bounds(cfg: CalibrationConfig, k: int, noise_max: float) -> tuple[np.ndarray, np.ndarray]:
@@ -265,7 +278,7 @@ class Calibration:
     band: tuple
 
 
-def _fit_pass(cfg, records, sims, theta0: Theta):
+def _fit_pass(cfg, records, sims, theta0: Theta, signs: bool = False):
     """One linearised fit (module docstring, step 2) around theta0, whose simulations are
     ``sims`` (seat-acceleration PSDs)."""
     import scipy.optimize
@@ -290,9 +303,26 @@ def _fit_pass(cfg, records, sims, theta0: Theta):
         return np.concatenate([10 * np.log10(p) - m for p, m in zip(model(v), meas_db)])
 
     low, high = _bounds(cfg, k, noise_ceiling(records, cfg.band))
-    x0 = np.clip(theta0.vector(), low + 1e-9, high - 1e-9)
-    sol = scipy.optimize.least_squares(residuals, x0, bounds=(low, high), loss="soft_l1", f_scale=LOSS_SCALE_DB,
-                                       x_scale=1.0, max_nfev=400)
+
+    def solve(x0):
+        return scipy.optimize.least_squares(residuals, np.clip(x0, low + 1e-9, high - 1e-9), bounds=(low, high),
+                                            loss="soft_l1", f_scale=LOSS_SCALE_DB, x_scale=1.0, max_nfev=400)
+
+    sol = solve(theta0.vector())
+    if signs:
+        # A mode may move the sensor with or against the seat (g_k of either sign), and two modes
+        # of opposite signs make an antiresonance between them that same-sign gains cannot; a
+        # local search does not cross g_k = 0, so the first pass starts from every sign pattern
+        # (at the first fit's magnitudes) and keeps the best.
+        mag = np.abs(sol.x[2 * k:3 * k])
+        for pattern in itertools.product((1.0, -1.0), repeat=k):
+            if pattern[0] < 0:  # the overall sign is free (the PSD sees |H|^2)
+                continue
+            x0 = sol.x.copy()
+            x0[2 * k:3 * k] = mag * np.asarray(pattern)
+            trial = solve(x0)
+            if trial.cost < sol.cost:
+                sol = trial
     th = theta0.with_vector(sol.x)
     n, p = sol.fun.size, sol.x.size
     s2 = float(np.sum(sol.fun**2)) / max(n - p, 1) * SMOOTH_BINS
@@ -322,9 +352,9 @@ def calibrate(cfg: CalibrationConfig, *, progress: bool = False) -> Calibration:
     for it in range(cfg.iterations):
         sims = []
         for r in records:
-            sims.append(psd(simulate_record(r.values, theta), cfg.fs)[1])
+            sims.append(psd(simulate_record(r.values, theta, seat=True), cfg.fs)[1])
             bar.update()
-        new, sigma, obj, _, _ = _fit_pass(cfg, records, sims, theta)
+        new, sigma, obj, _, _ = _fit_pass(cfg, records, sims, theta, signs=it == 0)
         moved = float(np.max(np.abs(new.vector() - theta.vector())))
         passes.append({"pass": it + 1, "objective_db": obj, "moved": moved, "theta": _theta_dict(new)})
         theta = new

@@ -1,0 +1,123 @@
+"""Rig calibration (bearingsim.calibration): a synthetic rig of known modes, noise floor and
+roughness is recovered from records simulated with it; the noise floor is the same whatever the
+fault label; config and rig files give one-line errors; the accelerance is Ewins's sum."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bearingsim.calibration.config import read_config
+from bearingsim.calibration.fit import Theta, accelerance, calibrate, record_values, simulate_record
+from bearingsim.calibration.rig import Rig, read_rig, write_rig
+from bearingsim.dynamics.structure import Structure
+from bearingsim.dynamics.transfer import Mode, ModalPath
+from bearingsim.errors import InputError
+
+RIG = {"bearing": "skf-6205-2rs-jem", "supported-mass": "3 kg", "balls": "quasi-static", "damping": "rule",
+       "defect-edge": "sharp", "slip-jitter": 0.01}
+# the synthetic rig: two modes where the CWRU drive-end faults ring, a floor and a roughness of
+# the order the drive-end calibration finds
+TRUE = Theta((2700.0, 3500.0), (0.04, 0.03), (6.0, -9.0), 6e-4, 4e-9, (10.0, 10.0))
+
+
+def _config(tmp_path, records, modes=2, iterations=4):
+    lines = ['[calibrate]', 'name = "synthetic"', 'fs = "12 kHz"', 'band = ["1 kHz", "5 kHz"]', f'modes = {modes}',
+             'duration = "0.5 s"', 'discard = "0.1 s"', f'iterations = {iterations}', '[calibrate.rig]']
+    lines += [f'{k} = {v!r}'.replace("'", '"') for k, v in RIG.items()]
+    for name, run in records:
+        lines += ['[[calibrate.record]]', f'file = "{name}.npz"', 'channel = "x"', 'units = "m/s^2"']
+        lines += [f'{k} = "{v}"' for k, v in run.items()]
+    p = tmp_path / "cal.toml"
+    p.write_text("\n".join(lines) + "\n")
+    return p
+
+
+RECORDS = [("healthy", {"fault": "none", "rpm": "1797 rpm"}),
+           ("outer", {"fault": "outer", "defect-width": "0.021 in", "defect-depth": "0.011 in",
+                      "defect-angle": "-90 deg", "rpm": "1797 rpm"})]
+
+
+@pytest.fixture(scope="module")
+def synthetic(tmp_path_factory):
+    """Records simulated with the true rig (other noise seed than the fit's), then calibrated."""
+    tmp = tmp_path_factory.mktemp("cal")
+    cfg = read_config(_config(tmp, RECORDS))
+    for spec in cfg.records:
+        x = simulate_record(record_values(cfg, spec, 1797 / 60), TRUE, noise=True, seed=7)
+        np.savez(tmp / f"{spec.label}.npz", x=x, fs=12e3, shaft_hz=1797 / 60, units="m/s^2")
+    return cfg, calibrate(cfg)
+
+
+def test_a_synthetic_rig_is_recovered(synthetic):
+    cfg, cal = synthetic
+    th = cal.theta
+    order = np.argsort(th.frequencies)
+    # tolerances: measured recoveries 0.04 % in frequency, 1 % in damping, 0.8 % in gain, 0.1 % in
+    # the noise floor and 0.5 % in roughness (0.4 s records, other noise seed than the fit's);
+    # the bounds leave a factor of 10 or more for another machine's rounding
+    np.testing.assert_allclose(np.asarray(th.frequencies)[order], TRUE.frequencies, rtol=0.005)
+    np.testing.assert_allclose(np.asarray(th.zetas)[order], TRUE.zetas, rtol=0.1)
+    np.testing.assert_allclose(np.asarray(th.gains)[order], TRUE.gains, rtol=0.1)
+    assert th.noise == pytest.approx(TRUE.noise, rel=0.1)
+    assert th.roughness == pytest.approx(TRUE.roughness, rel=0.2)
+    assert cal.passes[-1]["objective_db"] < 2.0
+    for rec in cal.records:
+        assert abs(rec["rms_db"]) < 1.0, rec
+    assert all(math.isfinite(v) for v in cal.sigma_ln.values())
+
+
+def test_the_noise_floor_does_not_depend_on_the_fault_label(synthetic):
+    # the rig adds one white floor, in absolute units, whatever the condition: the difference
+    # between a run with and without noise is the same array for a healthy and a faulty record
+    cfg, _ = synthetic
+    noise = []
+    for spec in cfg.records:
+        v = record_values(cfg, spec, 1797 / 60)
+        noise.append(simulate_record(v, TRUE, noise=True) - simulate_record(v, TRUE))
+    np.testing.assert_allclose(noise[0], noise[1], rtol=0, atol=1e-12)
+    # its density is the rig's: Welch mean level n^2 within its statistical spread (4 sd)
+    import scipy.signal
+
+    f, p = scipy.signal.welch(noise[0], 12e3, nperseg=512)
+    band = (f > 500) & (f < 5000)
+    dof = 2 * (2 * noise[0].size / 512 - 1)
+    assert np.mean(p[band]) == pytest.approx(TRUE.noise**2, rel=4 * math.sqrt(2 / dof / band.sum()) + 0.02)
+
+
+def test_accelerance_is_the_modal_sum_of_ewins():
+    f = np.linspace(100, 6000, 300)
+    modes = [(2700.0, 0.04, 10.0, 6.0), (3500.0, 0.03, 10.0, -9.0)]
+    path = ModalPath(tuple(Mode(fk, z, residue=g / m) for fk, z, m, g in modes))
+    np.testing.assert_allclose(accelerance(f, modes), path.accelerance(f), rtol=1e-12)
+
+
+def test_rig_file_round_trips(tmp_path):
+    st = Structure.from_modes([2700.0, 3500.0], [10.0, 10.0], [0.04, 0.03], [6.0, -9.0])
+    rig = Rig("r", {"bearing": "skf-6205-2rs-jem", "noise-density": 6e-4}, st, {"records": [{"label": "a"}]})
+    p = tmp_path / "rig.toml"
+    write_rig(rig, p)
+    back = read_rig(p)
+    assert back.options == rig.options and back.name == "r"
+    for a, b in zip(back.structure.modes, st.modes):
+        assert a.natural_frequency == pytest.approx(b.natural_frequency, rel=1e-12)
+        assert a.sensor_gain == b.sensor_gain
+    with pytest.raises(InputError, match="rig.options.rpm"):
+        Rig("r", {"rpm": 1797}, st)
+    (tmp_path / "bad.toml").write_text("[rig]\nmodes = []\n")
+    with pytest.raises(InputError, match="rig.modes"):
+        read_rig(tmp_path / "bad.toml")
+
+
+@pytest.mark.parametrize("edit, field", [
+    (("modes = 2", "modes = 0"), "calibrate.modes"),
+    (('band = ["1 kHz", "5 kHz"]', 'band = ["1 kHz", "5.5 kHz"]'), "calibrate.band"),
+    (('fault = "outer"', 'fault = "cage"'), "calibrate.record[1].fault"),
+    (('iterations = 4', 'iterations = 4\nspeed = 3'), "calibrate.speed"),
+    (('[calibrate.rig]', '[calibrate.rig]\nrpm = "1797 rpm"'), "calibrate.rig.rpm"),
+])
+def test_config_errors_name_the_field(tmp_path, edit, field):
+    p = _config(tmp_path, RECORDS)
+    p.write_text(p.read_text().replace(*edit))
+    with pytest.raises(InputError, match=field.replace("[", r"\[").replace("]", r"\]")):
+        read_config(p)
