@@ -157,6 +157,10 @@ _PARTS = {
     "sensor-noise": ("bendat2010random",),
     # the bearing-to-sensor path of structural modes or a measured FRF (dynamics/transfer.py)
     "transfer-path": ("ewins2000modal",),
+    # several structural modes carrying the outer race, two-way coupled (dynamics/structure.py)
+    "structure": ("ewins2000modal",),
+    # a rig fitted to its records (calibration/fit.py)
+    "calibration": ("ewins2000modal", "welch1967use", "bates1988nonlinear"),
     # contact damping proportional to stiffness, structural damping ratios (dynamics/damping.py)
     "damping": ("kramer1993dynamics", "friswell2010dynamics", "harris2006essential", "rao2011mechanical",
                 "adams-askenazi-fea"),
@@ -169,6 +173,8 @@ _PARTS = {
     # analysis layer
     "spectrum": ("harris1978use", "grandke1983interpolation", "smith1987parshl"),
     "psd": ("welch1967use",),
+    # measured-side signatures (analysis/signature.py)
+    "signature": ("welch1967use", "percival1993spectral", "randall2011rolling", "ewins2000modal"),
     "envelope": ("randall2011rolling",),
     "kurtogram": ("antoni2007fast",),
     "prewhiten-ar": _PREWHITEN_AR,

@@ -164,8 +164,7 @@ def welch_dof(n_samples: int, nperseg: int, noverlap: int, window: str = "hann")
     For Gaussian noise each Welch ordinate is approximately S chi^2_nu / nu with
     nu = 2K / (1 + 2 sum_{m=1}^{K-1} (1 - m/K) rho(m)^2), rho(m) = sum_n w[n] w[n + m D] / sum w^2
     the correlation of segments m hops D apart (Welch, IEEE Trans. Audio Electroacoust. 15
-    (1967) 70-73, Eq. 10; Percival & Walden, *Spectral Analysis for Physical Applications*
-    (1993), Eq. 292b). Hann at 50 % overlap: rho(1) = 0.167, nu ~ 1.9 K for large K.
+    (1967) 70-73, Eq. 10; Percival & Walden 1993, Eq. 292b). Hann at 50 % overlap: rho(1) = 0.167, nu ~ 1.9 K for large K.
     """
     step = nperseg - noverlap
     k = max(1, (n_samples - noverlap) // step)

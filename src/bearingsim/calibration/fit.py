@@ -37,8 +37,8 @@ Deterministic: seeded sources, a deterministic solver and optimiser.
 
 Uncertainty: from the last pass's Jacobian J (in ln theta), cov = s^2 (J^T J)^-1 with
 s^2 = sum(res^2) / (N - p), times :data:`SMOOTH_BINS` because the smoothed bins are not
-independent (Bates & Watts, Nonlinear Regression Analysis, 1988, Sect. 2.3, the linear
-approximation); it is the spread the data allow around this optimum, not a bound on the
+independent (Bates & Watts 1988, Sect. 2.3, the linear approximation); it is the spread the
+data allow around this optimum, not a bound on the
 model's error.
 """
 
@@ -240,16 +240,18 @@ def noise_ceiling(records: list[Measured], band) -> float:
     """The highest noise floor the records allow [m/s^2/sqrt(Hz)]: a white floor the same for
     every record cannot exceed the lowest PSD any of them shows in the band, allowing for that
     minimum's own estimation spread: a smoothed Welch bin is chi-squared with about
-    2 x averages x SMOOTH_BINS degrees of freedom (Welch 1967; overlap ignored), so its lowest
+    nu x SMOOTH_BINS degrees of freedom (nu of the Welch estimate, Welch 1967, Eq. 10:
+    :func:`bearingsim.analysis.signature.welch_dof`; neighbour bins taken as independent), so its lowest
     of n bins falls to the 1/n quantile of chi2(dof)/dof of the true level."""
     import scipy.stats
+
+    from bearingsim.analysis.signature import welch_dof
 
     lo, hi = band
     ceiling = math.inf
     for r in records:
         sel = (r.psd[0] >= lo) & (r.psd[0] <= hi)
-        averages = max(1, (r.samples.size - NPERSEG) // (NPERSEG // 2) + 1)
-        dof = 2 * averages * SMOOTH_BINS
+        dof = welch_dof(r.samples.size, NPERSEG, NPERSEG // 2)[1] * SMOOTH_BINS
         q = scipy.stats.chi2.ppf(1.0 / sel.sum(), dof) / dof
         ceiling = min(ceiling, float(np.min(r.psd[1][sel])) / q)
     return math.sqrt(ceiling)

@@ -312,7 +312,7 @@ def model_parts(system: BearingSystem, solver: Solver, sensor=None, path=None) -
         if any(isinstance(src, kinds) for src in active):
             parts.append(part)
     if system.housing is not None:
-        parts.append("housing")
+        parts.append("structure" if isinstance(system.housing, Structure) else "housing")
     if system.slip is not None:
         parts.append("slip")
     if path is not None:
