@@ -2,13 +2,17 @@
 
 What is fitted
 --------------
-theta = the structural modes carrying the outer race (frequency f_k, damping ratio zeta_k, modal
-mass m_k for k = 1..K; :class:`bearingsim.dynamics.structure.Structure`, two-way coupled), the
-acquisition noise floor n [m/s^2/sqrt(Hz)] (white, the same for every record whatever its
-fault) and the races' roughness r [m rms] (:class:`bearingsim.dynamics.sources.Roughness`).
-Everything else comes from the config: bearing, loads, contact damping rule, the records'
-conditions (speed, fault type, size, position). The sensor's sensitivity is taken as calibrated
-(gain 1): with the modes free it is nearly degenerate with the modal masses.
+theta = the structural modes carrying the outer race (frequency f_k, damping ratio zeta_k and the
+sensor's mode-shape ratio g_k for k = 1..K; :class:`bearingsim.dynamics.structure.Structure`,
+two-way coupled), the acquisition noise floor n [m/s^2/sqrt(Hz)] (white, the same for every
+record whatever its fault) and the races' roughness r [m rms]
+(:class:`bearingsim.dynamics.sources.Roughness`). Each mode's modal mass at the seat is the
+config's ``seat-mass``, a stated assumption: what the records see is g_k / m_k, and a mass at
+the seat heavy against the bearing's stiffness (k_k = m_k omega_k^2 well above it) keeps the
+fit's one-way linearisation close to the two-way model. Everything else comes from the config:
+bearing, loads, contact damping rule, the records' conditions (speed, fault type, size,
+position). The sensor's sensitivity is taken as calibrated (gain 1): it is degenerate with the
+g_k.
 
 The objective is the log power spectral density of each record in the fitted band,
 10 log10 PSD_sim(f) - 10 log10 PSD_meas(f) [dB] at every Welch bin, both smoothed over
@@ -38,8 +42,7 @@ Deterministic: seeded sources, a deterministic solver and optimiser.
 Uncertainty: from the last pass's Jacobian J (in ln theta), cov = s^2 (J^T J)^-1 with
 s^2 = sum(res^2) / (N - p), times :data:`SMOOTH_BINS` because the smoothed bins are not
 independent (Bates & Watts 1988, Sect. 2.3, the linear approximation); it is the spread the
-data allow around this optimum, not a bound on the
-model's error.
+data allow around this optimum, not a bound on the model's error.
 """
 
 from __future__ import annotations
