@@ -240,6 +240,9 @@ SCHEMA: Mapping[str, Option] = MappingProxyType({o.name: o for o in [
        aliases=("defect.ball",)),
     _o("defect_spin_angle", "angle", "defect", "0 deg", "Ball-spall angle at t = 0 from the outer race.", "rad",
        arg="spin_angle", aliases=("defect.spin_angle",)),
+    _o("ball_track", "choice", "defect", "fixed", "Ball pit's track: fixed (spin axis held: every spin) | random "
+       "(axis random each spin: the pit engages in a fraction of spins, seeded by sources-seed).", arg="track",
+       choices=("fixed", "random"), aliases=("defect.track",)),
     # the model (keywords of simulate)
     _o("contact", "choice", "model", "hertz", "hertz | paper-linear.", choices=("hertz", "paper-linear")),
     _o("balls", "choice", "model", "inertial", "inertial | quasi-static.", choices=("inertial", "quasi-static")),
@@ -413,7 +416,8 @@ def build_run(v: Mapping[str, Any]) -> RunInputs:
     race = dict(angle=geo["angle"], width=geo["width"], depth=geo["depth"], edge=geo["edge"],
                 cutter_radius=geo["cutter_radius"])
     ball = dict(ball=geo["ball"], width=geo["width"], depth=geo["depth"], edge=geo["edge"],
-                spin_angle=geo["spin_angle"], cutter_radius=geo["cutter_radius"])
+                spin_angle=geo["spin_angle"], cutter_radius=geo["cutter_radius"], track=geo["track"],
+                seed=v["sources_seed"])
     defects = []
     for kind in v["fault"].split("+"):
         if kind == "outer":

@@ -97,3 +97,28 @@ def test_structure_round_trips_and_refuses_bad_modes():
         StructuralMode.from_dict({"frequency": 1000.0, "mass": 1.0})
     with pytest.raises(InputError, match="housing"):
         build(B, OP, None, housing="pedestal")
+
+
+def test_ball_pit_on_a_random_track_engages_in_the_hat_box_fraction_of_spins():
+    from bearingsim.dynamics.defects import BallSpall, track_probability
+    from bearingsim.dynamics.system import build_system
+
+    # Archimedes: the zone |z| < h of a sphere of radius R holds h / R of its area
+    assert track_probability(2e-3, 8e-3, 0.0) == pytest.approx(0.25)
+    assert track_probability(2e-3, 8e-3, 1e-3) == pytest.approx(0.5)
+    assert track_probability(6e-3, 8e-3, 2e-3) == 1.0
+    pit = BallSpall(1, 0.5e-3, 0.28e-3, edge="sharp", track="random", seed=2)
+    m = build_system(B, shaft_hz=29.95, supported_mass=3.0, defects=(pit,), t_end=20.0)
+    gate = m.blocks[0].gate
+    assert gate is m.blocks[1].gate or np.array_equal(gate, m.blocks[1].gate)  # both races, the same spins
+    from bearingsim.bearing.contact import ball_race_contact
+    from bearingsim.dynamics.sources import reference_load
+
+    load = reference_load(B, 3.0 * 9.80665 + 0.0 * (B.inner_race_mass + B.cage_mass) * 9.80665, 0.0)
+    p = m.blocks[0].gate.mean()
+    across = max(float(ball_race_contact(B, r).semi_axes(load)[0]) for r in ("outer", "inner"))
+    expected = track_probability(pit.width, B.ball_diameter, across)
+    # Bernoulli(p) over the ~1400 spins of 20 s: within 4 standard deviations
+    assert abs(p - expected) < 4 * np.sqrt(expected * (1 - expected) / gate.size) + 0.01
+    with pytest.raises(InputError, match="defect.track"):
+        BallSpall(1, 0.5e-3, 0.28e-3, track="wobbly")

@@ -26,7 +26,7 @@ BALL = BallSpall(2, 0.5e-3, 30e-6, edge="sharp", spin_angle=0.2)
 @pytest.mark.parametrize("contact", ["hertz", "paper-linear"])
 @pytest.mark.parametrize("case", ["inner", "ball", "all+slip+housing", "outer+housing", "slip-sine+unbalance",
                                   "inner+housing", "outer+ball+inner", "outer+housing+unbalance",
-                                  "outer+structure"])
+                                  "outer+structure", "ball-random-track"])
 def test_every_kernel_equals_numpy_rhs(balls, contact, case, kernel):
     kw = dict(shaft_hz=29.95, supported_mass=3.0, balls=balls, contact=contact, kernel=kernel)
     defects, housing, slip = (), None, None
@@ -43,6 +43,8 @@ def test_every_kernel_equals_numpy_rhs(balls, contact, case, kernel):
         defects = (OUTER, BALL, INNER)  # four tables, no slip: the running-angle and per-ball paths
     elif case == "outer+housing":
         defects, housing = (OUTER,), Housing()
+    elif case == "ball-random-track":  # the pit engages in some spins only: the gate, both paths
+        defects = (BallSpall(2, 3e-3, 30e-6, edge="sharp", spin_angle=0.2, track="random", seed=4),)
     elif case == "outer+structure":  # three two-way modes: the seat is their sum
         defects, housing = (OUTER,), Structure.from_modes([300.0, 2800.0, 4100.0], [6.0, 0.4, 0.8],
                                                           [0.1, 0.03, 0.05], [1.0, 0.5, -0.7])

@@ -84,8 +84,11 @@ HEADER = P_DOFF0 + MAX_TABLES
 # to pi) has half = pi + 2 ulp (sources.FULL_CIRCLE), so that the strict test -half < rel < half
 # holds for every wrapped angle, exactly -pi and the -pi - 1 ulp the wrap can round to included;
 # its grid then starts 2 ulp (9e-16 rad) before -pi, a shift far below the angles' own rounding.
-B_CONTACT, B_BALL, B_A, B_B, B_CENTRE, B_HALF, B_INV, B_N = range(8)
-BLOCK_HEAD = 8
+# B_GATE: offset of the table's track gate, 0 for none: [L, g_0 .. g_{L-1}], the pit engaging
+# (g = 1) or not (0) in revolution n = floor((A theta_i + B phi_shaft - centre + pi) / 2 pi) mod L
+# of its relative angle (a ball pit whose spin axis wanders: defects.BallSpall, track="random").
+B_CONTACT, B_BALL, B_A, B_B, B_CENTRE, B_HALF, B_INV, B_N, B_GATE = range(9)
+BLOCK_HEAD = 9
 
 TWO_PI = 2.0 * math.pi
 
@@ -299,6 +302,11 @@ def _rhs(t, y, p, dydt, inertial, housing, slip, group):
             if -half < rel < half:
                 b = p[o + B_BALL]
                 if b < 0.0 or int(b) == i:
+                    go = int(p[o + B_GATE])
+                    if go > 0:  # off the rolling track this revolution: a healthy contact
+                        u = p[o + B_A] * th + p[o + B_B] * phis - p[o + B_CENTRE]
+                        if p[go + 1 + int(math.floor((u + math.pi) / TWO_PI)) % int(p[go])] < 0.5:
+                            continue
                     dr, sl, kk, kser = _table(p, o, rel)
                     rr = sl * (p[o + B_A] * thr + p[o + B_B] * phisr)
                     if p[o + B_CONTACT] < 0.5:

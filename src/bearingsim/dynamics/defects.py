@@ -538,6 +538,23 @@ class InnerRaceSpall(OuterRaceSpall):
                            self.cutter_radius, rho, n)
 
 
+#: Ball-pit track models of :class:`BallSpall`.
+TRACKS = ("fixed", "random")
+
+
+def track_probability(pit_width: float, ball_diameter: float, semi_axis_across: float) -> float:
+    """Probability that a ball pit lies on the rolling track in one spin when the spin axis is
+    random (:class:`BallSpall` Notes, Archimedes' hat-box theorem):
+    p = min(1, (a + w / 2) / (D / 2)) [-]."""
+    return min(1.0, (semi_axis_across + 0.5 * pit_width) / (0.5 * ball_diameter))
+
+
+def track_gate(p: float, n_spins: int, seed: int) -> np.ndarray:
+    """1 where the pit engages, 0 where not, per spin: Bernoulli(p) draws of numpy's PCG64 with
+    ``seed`` [-]."""
+    return (np.random.default_rng(seed).random(int(n_spins)) < p).astype(float)
+
+
 @dataclass(frozen=True)
 class BallSpall:
     """A spall on one ball; it strikes the outer and the inner race once per ball spin each.
@@ -557,14 +574,28 @@ class BallSpall:
         that faces the outer race [rad]; it faces the inner race half a spin later.
     cutter_radius : float
         Cutter radius of a curved pit [m].
+    track : {"fixed", "random"}
+        The ball's spin axis: ``"fixed"``, the pit stays on the rolling circle and meets each
+        race every spin (the worst case); ``"random"``, the axis takes a new random orientation
+        every spin, so the pit lies on the rolling track in a fraction p of the spins only
+        (Notes) [-].
+    seed : int
+        Seed of the spins in which a ``"random"`` track's pit engages [-].
 
     Notes
     -----
     The ball spins relative to the cage at 2 pi BSF (Harris & Kotzalas, Essential Concepts,
     Sect. 9.3), so the pit meets each race once per spin: 2 x BSF impacts, and, as the ball
     moves with the cage through the load zone, sidebands at FTF (Randall & Antoni 2011,
-    Sect. 2.2). The spin axis is taken as fixed (no gyroscopic wobble), so the pit stays on the
-    rolling circle, the worst case.
+    Sect. 2.2). A ball's spin axis is not held, so the pit need not meet the races at every
+    spin (Randall & Antoni 2011, Sect. 2.2: ball faults come and go). With ``track="random"``
+    the pit's distance z from the plane of the rolling circle is taken uniform on the sphere at
+    each spin (independent spins: the fast extreme of the axis' wander, as ``"fixed"`` is the
+    slow one); the pit touches a contact when |z| < a + w/2, a the contact ellipse's semi-axis
+    across the track at the reference ball load, w the pit width. By Archimedes' hat-box
+    theorem (a sphere's zone of height 2h has the area 4 pi R h) that happens with probability
+    p = min(1, (a + w/2) / R), R = D/2 (:func:`track_probability`). The spins where it engages
+    are drawn with ``seed``; in the others both contacts are healthy.
     """
 
     ball: int
@@ -573,10 +604,16 @@ class BallSpall:
     edge: str = "curved"
     spin_angle: float = 0.0
     cutter_radius: float = 4e-3
+    track: str = "fixed"
+    seed: int = 0
 
     def __post_init__(self) -> None:
         if isinstance(self.ball, bool) or not isinstance(self.ball, (int, np.integer)) or self.ball < 0:
             raise InputError("defect.ball", self.ball, "a ball number >= 0")
+        if self.track not in TRACKS:
+            raise InputError("defect.track", self.track, "one of " + ", ".join(TRACKS))
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
+            raise InputError("defect.seed", self.seed, "a whole number >= 0")
         object.__setattr__(self, "ball", int(self.ball))
         w = _finite("defect.width", self.width, "m")
         t = _finite("defect.depth", self.depth, "m")

@@ -76,12 +76,15 @@ import scipy.optimize.elementwise
 from bearingsim.bearing.geometry import BallBearing
 from bearingsim.bearing.kinematics import cage_frequency, characteristic_frequencies
 from bearingsim.dynamics import _kernels as kr
-from bearingsim.dynamics.defects import BallSpall, InnerRaceSpall, OuterRaceSpall, SpallTable
+from bearingsim.bearing.contact import ball_race_contact
+from bearingsim.dynamics.defects import (BallSpall, InnerRaceSpall, OuterRaceSpall, SpallTable, track_gate,
+                                         track_probability)
 from bearingsim.dynamics.contacts import (BALLS, CONTACTS, EDGE_BLEND_LENGTH, TABLE_NODES, ContactConstants,
                                           axial_approach_for_preload, contact_constants, drop_node_slopes,
                                           pit_constant_table, pit_constants, series_law)
 from bearingsim.dynamics.slip import Slip
-from bearingsim.dynamics.sources import as_sources, ball_tables, contact_half_lengths, race_tables, reference_load
+from bearingsim.dynamics.sources import (RACES, as_sources, ball_tables, contact_half_lengths, race_tables,
+                                         reference_load)
 from bearingsim.dynamics.structure import Housing, Structure
 from bearingsim.errors import InputError, SolverError
 from bearingsim.validate import number
@@ -122,6 +125,7 @@ class Block:
     k_contact: np.ndarray
     k_series: np.ndarray
     slope: np.ndarray
+    gate: np.ndarray | None = None  # per revolution of rel: 1 the pit on the track, 0 off (kernels' B_GATE)
 
     @functools.cached_property
     def spline(self):
@@ -268,6 +272,9 @@ class BearingSystem:
             sel = np.abs(rel) < tab.half_range
             if blk.ball >= 0:
                 sel &= ball == blk.ball
+            if blk.gate is not None:  # the revolution of the unwrapped angle, as the kernels count it
+                u = blk.a * th + blk.b * phis[..., None] - tab.centre
+                sel &= blk.gate[np.floor((u + np.pi) / (2 * np.pi)).astype(int) % blk.gate.size] > 0.5
             if not np.any(sel):
                 continue
             r = rel[sel]
@@ -573,10 +580,12 @@ class BearingSystem:
 
 
 def _defect_blocks(bearing: BallBearing, defects: tuple, law: str, k_inner: float, k_outer: float,
-                   table_nodes: int) -> list[Block]:
+                   table_nodes: int, ball_load: float = 1.0, spins: float = 1.0) -> list[Block]:
     """The tables of every defect (frames in the module docstring), each with the contact
     constant inside the pit from its geometry (:func:`bearingsim.dynamics.contacts.pit_constants`)
-    and the series constant of the ball's two contacts there."""
+    and the series constant of the ball's two contacts there. A ball pit whose track is random
+    gets a gate over ``spins`` revolutions, with its engagement probability from the contacts'
+    semi-axes across the track at ``ball_load`` [N] (:class:`BallSpall`)."""
     r_in, r_out = bearing.inner_race_diameter / 2, bearing.outer_race_diameter / 2
     a_b = 0.5 * (r_out - r_in)
     linear = law == "paper-linear"
@@ -584,10 +593,10 @@ def _defect_blocks(bearing: BallBearing, defects: tuple, law: str, k_inner: floa
     rho_out = 1.0 / (1.0 / a_b - 1.0 / r_out)
     blocks: list[Block] = []
 
-    def block(contact, ball, a, b, tab, k_pit):
+    def block(contact, ball, a, b, tab, k_pit, gate=None):
         k_series = series_law(k_inner, k_pit, linear) if contact == 1 else series_law(k_pit, k_outer, linear)
         return Block(contact, ball, a, b, tab, np.asarray(k_pit, dtype=float), np.asarray(k_series, dtype=float),
-                     drop_node_slopes(tab))
+                     drop_node_slopes(tab), gate)
 
     for d in defects:
         if isinstance(d, InnerRaceSpall):
@@ -613,8 +622,13 @@ def _defect_blocks(bearing: BallBearing, defects: tuple, law: str, k_inner: floa
             else:
                 k_o = pit_constant_table(t_out, pit_constants(bearing, d, law, "outer"), rb, equivalent_radius=rho_out)
                 k_i = pit_constant_table(t_in, pit_constants(bearing, d, law, "inner"), rb, equivalent_radius=rho_in)
-            blocks.append(block(1, d.ball, 0.0, spin, t_out, k_o))
-            blocks.append(block(0, d.ball, 0.0, spin, t_in, k_i))
+            gate = None
+            if d.track == "random":  # the same spins for both contacts: the pit is on the track or not
+                across = max(float(ball_race_contact(bearing, race).semi_axes(ball_load)[0]) for race in RACES)
+                gate = track_gate(track_probability(d.width, bearing.ball_diameter, across),
+                                  math.ceil(spins) + 4, d.seed)
+            blocks.append(block(1, d.ball, 0.0, spin, t_out, k_o, gate))
+            blocks.append(block(0, d.ball, 0.0, spin, t_in, k_i, gate))
     if len(blocks) > 2 * MAX_DEFECTS:
         raise InputError("defect", len(defects), f"at most {2 * MAX_DEFECTS} defect tables")
     return blocks
@@ -742,16 +756,17 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
     ks = float(series_law(constants.inner, constants.outer, linear))
     axial = axial_approach_for_preload(axial_preload, ks, nb, alpha, clearance, linear)
     e0 = 0.5 * (-clearance * ca + axial * math.sin(alpha))
-    blocks = _defect_blocks(bearing, defects, contact, constants.inner, constants.outer, table_nodes)
-
     g = STANDARD_GRAVITY if gravity else 0.0
     m_inner = bearing.inner_race_mass + bearing.cage_mass + supported_mass
     if m_inner <= 0:
         raise InputError("supported_mass", supported_mass,
                          "a mass > 0 when the bearing's inner-race and cage masses are zero [kg]")
-    race_blocks, group = _source_blocks(bearing, sources, constants, ks, balls,
-                                        radial_force=math.hypot(radial_load * math.cos(radial_load_angle),
-                                                                radial_load * math.sin(radial_load_angle) - m_inner * g),
+    radial_force = math.hypot(radial_load * math.cos(radial_load_angle),
+                              radial_load * math.sin(radial_load_angle) - m_inner * g)
+    spin_rate = float(characteristic_frequencies(bearing, 1.0).bsf_hz) * shaft_hz  # ball spins per second
+    blocks = _defect_blocks(bearing, defects, contact, constants.inner, constants.outer, table_nodes,
+                            ball_load=reference_load(bearing, radial_force, axial_preload), spins=spin_rate * t_end)
+    race_blocks, group = _source_blocks(bearing, sources, constants, ks, balls, radial_force=radial_force,
                                         axial_preload=axial_preload)
     blocks = race_blocks + blocks  # shared tables: the race sources first, a defect's constants override theirs
     nbt = len(group[0]) if group else 0
@@ -769,6 +784,7 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
 
     grouped = [blk for tables in group for blk in tables]  # ball 0's, then ball 1's, ...
     size = kr.HEADER + sum(kr.BLOCK_HEAD + 4 * blk.table.rel_angle.size for blk in blocks + grouped)
+    size += sum(1 + blk.gate.size for blk in blocks if blk.gate is not None)
     size += slip_tab.size if slip_tab is not None else 0
     size += 3 * len(housing.modes) if housing is not None else 0
     p = np.zeros(size)
@@ -804,7 +820,7 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
     for k, blk in enumerate(blocks + grouped):  # the shared tables' offsets, then ball i's at NDEF + i NBT + j
         n = blk.table.rel_angle.size
         p[kr.P_DOFF0 + k] = o
-        p[o:o + kr.BLOCK_HEAD] = [blk.contact, blk.ball, blk.a, blk.b, blk.table.centre,
+        p[o:o + kr.BLOCK_HEAD - 1] = [blk.contact, blk.ball, blk.a, blk.b, blk.table.centre,
                                   blk.table.half_range, 1.0 / blk.table.step, n]
         q = o + kr.BLOCK_HEAD
         p[q:q + 4 * n] = np.concatenate([blk.table.drop, blk.k_contact, blk.k_series, blk.slope])
@@ -816,6 +832,12 @@ def build_system(bearing: BallBearing, *, shaft_hz: float, supported_mass: float
         p[kr.P_TOFF] = o
         p[o:o + slip_tab.size] = slip_tab.ravel()
         o += slip_tab.size
+    for k, blk in enumerate(blocks):  # the track gates of wandering ball pits
+        if blk.gate is not None:
+            p[int(p[kr.P_DOFF0 + k]) + kr.B_GATE] = o
+            p[o] = blk.gate.size
+            p[o + 1:o + 1 + blk.gate.size] = blk.gate
+            o += 1 + blk.gate.size
     if housing is not None:  # the mode table, a row [1 / m_k, k_k, c_k] per mode
         p[kr.P_HOUS] = len(housing.modes)
         p[kr.P_MOFF] = o
