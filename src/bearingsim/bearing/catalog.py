@@ -7,7 +7,6 @@ Look-up is forgiving: case, spaces, hyphens and underscores are ignored, and a f
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -174,13 +173,10 @@ def load_bearing_toml(path: str | Path) -> BallBearing:
     fields; values may carry units as strings (``ball_diameter = "6.36 mm"``). Bare numbers are
     SI, except angles (degrees).
     """
+    from bearingsim.files.base import read_toml
+
     p = Path(path)
-    if not p.is_file():
-        raise InputError("bearing", str(path), "an existing .toml file or a catalog name")
-    try:
-        data = tomllib.loads(p.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError("bearing", str(path), f"a valid TOML file ({exc})") from exc
+    data = read_toml(p, "bearing", "an existing .toml file or a catalog name")
     table = data.get("bearing", data)
     if not isinstance(table, dict):
         raise InputError("bearing.bearing" if "bearing" in data else "bearing", table,

@@ -30,12 +30,12 @@ simulate options, the records of that rig with their known conditions, and the f
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from bearingsim.calibration.rig import RUN_ONLY
 from bearingsim.errors import InputError
+from bearingsim.files.base import read_toml
 from bearingsim.options import canonical
 from bearingsim.units import parse_quantity
 from bearingsim.validate import number
@@ -104,12 +104,7 @@ def _table(data, key: str, where: str) -> dict:
 def read_config(path) -> CalibrationConfig:
     """The calibration config at ``path`` (module docstring); one-line InputErrors."""
     p = Path(path)
-    if not p.is_file():
-        raise InputError("config", str(path), "an existing calibration TOML file")
-    try:
-        data = tomllib.loads(p.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError("config", str(path), f"a valid TOML file ({exc})") from exc
+    data = read_toml(p, "config", "an existing calibration TOML file")
     c = _table(data, "calibrate", "")
     if not c:
         raise InputError("config", str(path), "a file with a [calibrate] table")

@@ -23,12 +23,12 @@ A rig file may be written by hand too: only ``[rig.options]`` and ``[[rig.modes]
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from bearingsim.dynamics.structure import Structure, StructuralMode
 from bearingsim.errors import InputError
+from bearingsim.files.base import read_toml
 from bearingsim.options import canonical
 
 #: Options a rig file may not set: they describe a run (its operating point and defect), which
@@ -83,12 +83,7 @@ def _plain(obj):
 def read_rig(path) -> Rig:
     """The rig of a rig file (module docstring); a one-line InputError names what is wrong."""
     p = Path(path)
-    if not p.is_file():
-        raise InputError("rig", str(path), "an existing rig TOML file (bearingsim calibrate writes one)")
-    try:
-        data = tomllib.loads(p.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError("rig", str(path), f"a valid TOML file ({exc})") from exc
+    data = read_toml(p, "rig", "an existing rig TOML file (bearingsim calibrate writes one)")
     rig = data.get("rig")
     if not isinstance(rig, dict):
         raise InputError("rig", str(path), "a file with a [rig] table")

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import inspect
 import math
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -25,13 +24,10 @@ def _read_config(path: str | None) -> tuple[dict, dict]:
     """(model options, CLI keys) of a --config TOML file (top level or a [simulate] table)."""
     if path is None:
         return {}, {}
+    from bearingsim.files.base import read_toml
+
     p = Path(path)
-    if not p.is_file():
-        raise InputError("config", path, "an existing TOML file")
-    try:
-        data = tomllib.loads(p.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError("config", path, f"a valid TOML file ({exc})") from exc
+    data = read_toml(p, "config")
     table = data.get("simulate", data)
     if not isinstance(table, dict):
         raise InputError("config.simulate", table, "a [simulate] table of options such as rpm = \"1500 rpm\"")

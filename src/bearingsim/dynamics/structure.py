@@ -138,12 +138,12 @@ class Housing:
     @property
     def natural_frequency(self) -> float:
         """Undamped natural frequency sqrt(k_p/m_p)/(2 pi) of the pedestal alone [Hz]."""
-        return math.sqrt(self.stiffness / self.mass) / (2 * math.pi)
+        return self.modes[0].natural_frequency
 
     @property
     def damping_ratio(self) -> float:
         """c_p / (2 sqrt(k_p m_p)) [-]."""
-        return self.damping / (2 * math.sqrt(self.stiffness * self.mass))
+        return self.modes[0].damping_ratio
 
     @property
     def modes(self) -> tuple[StructuralMode, ...]:

@@ -139,3 +139,17 @@ def unreadable(path: Path, what: str, exc: BaseException) -> InputError:
     """The error for a file that exists but cannot be parsed (corrupt, truncated, wrong type)."""
     reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
     return InputError("file", str(path), f"a readable {what} ({type(exc).__name__}: {reason[:120]})")
+
+
+def read_toml(path, field: str, what: str = "an existing TOML file") -> dict:
+    """The tables of a TOML file, or a one-line InputError naming ``field``: the file missing
+    (``what`` says what was expected) or not valid TOML (tomllib's reason)."""
+    import tomllib
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(field, str(path), what)
+    try:
+        return tomllib.loads(p.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(field, str(path), f"a valid TOML file ({exc})") from exc
