@@ -19,7 +19,7 @@ def rig_of(cfg, cal):
     th = cal.theta
     options = {**cfg.rig_options, "noise-density": th.noise, "roughness-rms": f"{th.roughness!r} m",
                "sensor-fs": f"{cfg.fs!r} Hz"}
-    fit = {"config": str(cfg.path), "bearingsim_version": __version__, "band_hz": list(cfg.band),
+    fit = {"config": cfg.path.name, "bearingsim_version": __version__, "band_hz": list(cfg.band),
            "seat_mass_kg": cfg.seat_mass, "passes": len(cal.passes),
            "objective_db": cal.passes[-1]["objective_db"] if cal.passes else None,
            "sigma_ln": cal.sigma_ln, "records": cal.records}
