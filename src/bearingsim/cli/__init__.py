@@ -45,6 +45,7 @@ from bearingsim.cli import _analysis  # noqa: E402
 from bearingsim.cli import _sweep  # noqa: E402
 from bearingsim.cli import _reproduce  # noqa: E402
 from bearingsim.cli import _calibrate  # noqa: E402
+from bearingsim.cli import _learn  # noqa: E402
 
 _info.register(app)
 _simulate.register(app)
@@ -52,6 +53,7 @@ _analysis.register(app)
 _sweep.register(app)
 _reproduce.register(app)
 _calibrate.register(app)
+_learn.register(app)
 
 
 def _one_line(text: str) -> str:

@@ -1,0 +1,66 @@
+"""The features and labels of a simulated dataset (a ``bearingsim sweep`` store, docs/sweep.md):
+every finished case's sensor signal (``accel_y`` on ``sensor_time``), its bearing, speed and
+fault label."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from bearingsim.bearing.geometry import BallBearing
+from bearingsim.errors import InputError
+
+#: Sweep labels -> the diagnoses of a model (a sweep calls a case without a fault "healthy").
+LABELS = {"healthy": "none", "none": "none", "outer": "outer", "inner": "inner", "ball": "ball"}
+
+
+def dataset_features(path, *, progress: bool = False) -> tuple[np.ndarray, list[str], dict]:
+    """(features (n, n_features), labels, info) of the finished cases of a sweep store.
+
+    ``info``: the store's path, its sweep name, and the cases left out (failed, pending, or of a
+    fault the classes do not hold, e.g. ``outer+inner``)."""
+    import xarray as xr
+    from tqdm import tqdm
+
+    from bearingsim.learn.features import features
+
+    p = Path(path)
+    if not p.is_dir():
+        raise InputError("dataset", str(path), "a sweep dataset folder (bearingsim sweep CONFIG --out DIR)")
+    try:
+        ds = xr.open_zarr(p)
+    except Exception as exc:  # noqa: BLE001 - any reason a folder is not a store
+        raise InputError("dataset", str(path), f"a Zarr store written by bearingsim sweep ({exc})") from exc
+    for need in ("accel_y", "label", "status", "case_record"):
+        if need not in ds.variables:
+            raise InputError("dataset", str(path), f"a sweep dataset with '{need}' (a sensor in the sweep's base)")
+    fs = 1.0 / float(ds["sensor_time"][1] - ds["sensor_time"][0])
+    status = ds["status"].values.astype(str)
+    labels = ds["label"].values.astype(str)
+    records = ds["case_record"].values
+    rows, ys, skipped = [], [], {}
+    bearings: dict = {}
+    for i in tqdm(range(ds.sizes["case"]), desc="features", unit="case", disable=not progress):
+        lab = LABELS.get(labels[i])
+        if status[i] != "ok" or lab is None:
+            why = status[i] if status[i] != "ok" else f"label {labels[i]}"
+            skipped[why] = skipped.get(why, 0) + 1
+            continue
+        # each case's own inputs, as its result recorded them: the bearing and the shaft speed
+        attrs = json.loads(str(records[i]))["result_attrs"]
+        key = attrs["bearing"]
+        if key not in bearings:
+            b = dict(json.loads(key))
+            b["estimated"] = tuple(b.get("estimated", ()))
+            bearings[key] = BallBearing(**b)
+        x = np.asarray(ds["accel_y"][i].values, dtype=float)
+        x = x[np.isfinite(x)]
+        rows.append(features(x, fs, bearings[key], float(attrs["shaft_hz"])))
+        ys.append(lab)
+    if not rows:
+        raise InputError("dataset", str(path), "a dataset with finished cases")
+    info = {"dataset": str(p), "sweep": ds.attrs.get("sweep_name"), "fs": fs, "skipped": skipped,
+            "fingerprint": ds.attrs.get("fingerprint")}
+    return np.asarray(rows), ys, info

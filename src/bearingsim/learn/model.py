@@ -1,0 +1,162 @@
+"""A fault classifier trained on features (:mod:`bearingsim.learn.features`), and its file.
+
+The classifier is multinomial logistic regression on standardised features (scikit-learn's
+``LogisticRegression`` after ``StandardScaler``; Hastie, Tibshirani & Friedman, The Elements of
+Statistical Learning, 2nd ed., 2009, Sect. 4.4): few parameters, a probability per class, and a
+model that is a few arrays. The file is plain JSON (no pickle: reading it executes no code)
+holding the arrays, the feature definition, the classes, the bearingsim version that wrote it, how
+it was trained, and a SHA-256 of all of that; :func:`load_model` refuses a file of another
+version, another feature definition, or whose content does not match its hash, each with a
+one-line error. Prediction is numpy only: softmax(W (x - mu) / sigma + b).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from bearingsim.errors import InputError
+
+FORMAT = "bearingsim-classifier"
+#: The diagnoses a model gives (a healthy case is "none", as bearingsim diagnose says).
+CLASSES = ("none", "outer", "inner", "ball")
+#: Inverse regularisation strength of the logistic regression (scikit-learn's C): the default 1
+#: on standardised features; cross-validated scores at 0.1 and 10 are printed by ``train``.
+C = 1.0
+
+
+@dataclass(frozen=True)
+class Model:
+    """A trained classifier (module docstring)."""
+
+    classes: tuple
+    mean: np.ndarray
+    scale: np.ndarray
+    coef: np.ndarray  # (n_classes, n_features)
+    intercept: np.ndarray  # (n_classes,)
+    features: dict  # bearingsim.learn.features.definition()
+    training: dict = field(default_factory=dict)
+    version: str = ""
+
+    def probabilities(self, x) -> np.ndarray:
+        """Class probabilities for feature rows x, shape (n, n_classes) [-]."""
+        z = (np.atleast_2d(np.asarray(x, dtype=float)) - self.mean) / self.scale
+        logits = z @ self.coef.T + self.intercept
+        logits -= logits.max(axis=1, keepdims=True)
+        e = np.exp(logits)
+        return e / e.sum(axis=1, keepdims=True)
+
+    def predict(self, x) -> list[str]:
+        return [self.classes[i] for i in np.argmax(self.probabilities(x), axis=1)]
+
+    def payload(self) -> dict:
+        """Everything the file holds but its hash."""
+        return {"format": FORMAT, "version": self.version, "features": self.features,
+                "classes": list(self.classes), "scaler": {"mean": self.mean.tolist(), "scale": self.scale.tolist()},
+                "coef": self.coef.tolist(), "intercept": self.intercept.tolist(), "training": self.training}
+
+
+def _digest(payload: dict) -> str:
+    """SHA-256 of the payload's canonical JSON (sorted keys, no whitespace)."""
+    return hashlib.sha256(json.dumps(payload, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
+def fit_model(x, labels, *, folds: int = 5, seed: int = 0, training: dict | None = None) -> Model:
+    """Train on feature rows ``x`` (n, n_features) with labels in :data:`CLASSES`; the stratified
+    ``folds``-fold cross-validated accuracy, confusion and the same at C / 10 and 10 C go into
+    ``training["cross_validation"]``."""
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.metrics import confusion_matrix
+    from sklearn.model_selection import StratifiedKFold, cross_val_predict
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import StandardScaler
+
+    from bearingsim import __version__
+    from bearingsim.learn.features import definition
+
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(labels)
+    bad = sorted(set(y.tolist()) - set(CLASSES))
+    if bad:
+        raise InputError("labels", bad[0], "labels among " + ", ".join(CLASSES))
+    present = [c for c in CLASSES if np.any(y == c)]
+    if len(present) < 2:
+        raise InputError("labels", present, "cases of at least two classes")
+    n_min = min(int(np.sum(y == c)) for c in present)
+    k = max(2, min(folds, n_min))
+
+    def pipe(c):
+        return make_pipeline(StandardScaler(), LogisticRegression(C=c, max_iter=5000))
+
+    cv = {}
+    for c in (C / 10, C, 10 * C):
+        pred = cross_val_predict(pipe(c), x, y, cv=StratifiedKFold(k, shuffle=True, random_state=seed))
+        cv[f"C={c:g}"] = {"accuracy": float(np.mean(pred == y)), "folds": k,
+                          "confusion": confusion_matrix(y, pred, labels=present).tolist(), "labels": present}
+    final = pipe(C).fit(x, y)
+    scaler, lr = final[0], final[1]
+    # one row per class of CLASSES present, in the order scikit-learn holds them
+    classes = tuple(str(c) for c in lr.classes_)
+    coef, intercept = lr.coef_, lr.intercept_
+    if len(classes) == 2:  # binary: scikit-learn keeps one row; softmax of (0, w) is the same model
+        coef = np.vstack([np.zeros_like(coef[0]), coef[0]])
+        intercept = np.array([0.0, intercept[0]])
+    info = dict(training or {})
+    info.update(n_cases=int(y.size), counts={c: int(np.sum(y == c)) for c in present}, C=C,
+                cross_validation=cv, classifier="scikit-learn LogisticRegression (multinomial) + StandardScaler")
+    scale = np.where(scaler.scale_ > 0, scaler.scale_, 1.0)
+    return Model(classes, np.asarray(scaler.mean_, float), np.asarray(scale, float), np.asarray(coef, float),
+                 np.asarray(intercept, float), definition(), info, __version__)
+
+
+def save_model(model: Model, path) -> None:
+    """Write the model file atomically: the payload and its SHA-256 (module docstring)."""
+    from bearingsim._files import atomic_write_text
+
+    payload = model.payload()
+    atomic_write_text(path, json.dumps({**payload, "sha256": _digest(payload)}, indent=1))
+
+
+def load_model(path) -> Model:
+    """Read a model file; a one-line InputError (field ``model``) if it is not one, was written
+    by another bearingsim version or feature definition, or has been altered."""
+    from bearingsim import __version__
+    from bearingsim.learn.features import definition
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("model", str(path), "an existing model file (bearingsim train writes one)")
+    try:
+        doc = json.loads(p.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise InputError("model", str(path), f"a bearingsim model file (JSON: {exc})") from exc
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        raise InputError("model", str(path), f"a {FORMAT} file")
+    digest = doc.pop("sha256", None)
+    if digest != _digest(doc):
+        raise InputError("model", str(path), "an unaltered model file (its content does not match its sha256)")
+    if doc.get("version") != __version__:
+        raise InputError("model", str(path), f"a model written by bearingsim {__version__} (this one is from "
+                                             f"{doc.get('version')}: retrain it)")
+    if doc.get("features") != definition():
+        raise InputError("model", str(path), f"a model of feature definition {definition()['version']} "
+                                             f"(this one has {doc.get('features', {}).get('version')})")
+    try:
+        coef = np.asarray(doc["coef"], dtype=float)
+        model = Model(tuple(doc["classes"]), np.asarray(doc["scaler"]["mean"], float),
+                      np.asarray(doc["scaler"]["scale"], float), coef, np.asarray(doc["intercept"], float),
+                      doc["features"], doc.get("training", {}), doc["version"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InputError("model", str(path), f"a complete model file ({exc})") from exc
+    n = len(model.features["names"])
+    if coef.shape != (len(model.classes), n) or model.mean.shape != (n,) or model.scale.shape != (n,) \
+            or model.intercept.shape != (len(model.classes),) or not set(model.classes) <= set(CLASSES):
+        raise InputError("model", str(path), "a model whose arrays fit its features and classes")
+    if not all(math.isfinite(v) for v in np.r_[coef.ravel(), model.mean, model.scale, model.intercept]):
+        raise InputError("model", str(path), "a model of finite numbers")
+    return model

@@ -1,0 +1,107 @@
+"""Learning from simulation (bearingsim.learn): the model file round-trips and refuses another
+version, another feature definition or an altered file; the features of a simulated and a
+measured record of the same condition agree on what they show."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bearingsim.errors import InputError
+from bearingsim.learn.features import NAMES, features
+from bearingsim.learn.model import CLASSES, _digest, fit_model, load_model, save_model
+
+DATA = Path(__file__).resolve().parents[3] / "shared" / "data"
+
+
+def _clusters(n=40, seed=0):
+    """Four separable clusters in feature space (one per class)."""
+    rng = np.random.default_rng(seed)
+    x, y = [], []
+    for i, c in enumerate(CLASSES):
+        centre = np.zeros(len(NAMES))
+        centre[3 * i % len(NAMES)] = 30.0
+        x.append(centre + rng.normal(0, 3, (n, len(NAMES))))
+        y += [c] * n
+    return np.vstack(x), y
+
+
+def test_model_round_trips_and_cross_validates(tmp_path):
+    x, y = _clusters()
+    m = fit_model(x, y)
+    assert m.training["cross_validation"]["C=1"]["accuracy"] > 0.95  # separable: the CV sees it
+    p = tmp_path / "m.json"
+    save_model(m, p)
+    back = load_model(p)
+    np.testing.assert_allclose(back.probabilities(x), m.probabilities(x), rtol=1e-12)
+    assert back.predict(x[:1]) == m.predict(x[:1]) and set(back.classes) == set(CLASSES)
+
+
+def _rewrite(p, edit):
+    doc = json.loads(p.read_text())
+    doc.pop("sha256")
+    edit(doc)
+    doc["sha256"] = _digest(doc)
+    p.write_text(json.dumps(doc))
+
+
+def test_model_file_refuses_tampering_other_versions_and_features(tmp_path):
+    x, y = _clusters()
+    p = tmp_path / "m.json"
+    save_model(fit_model(x, y), p)
+    text = p.read_text()
+    doc = json.loads(text)
+    doc["intercept"][0] += 1.0  # altered without its hash
+    p.write_text(json.dumps(doc))
+    with pytest.raises(InputError, match="unaltered"):
+        load_model(p)
+    p.write_text(text)
+    _rewrite(p, lambda d: d.update(version="0.0.1"))
+    with pytest.raises(InputError, match="retrain"):
+        load_model(p)
+    p.write_text(text)
+    _rewrite(p, lambda d: d["features"].update(version="0"))
+    with pytest.raises(InputError, match="feature definition"):
+        load_model(p)
+    p.write_text("not json")
+    with pytest.raises(InputError, match="model"):
+        load_model(p)
+    with pytest.raises(InputError, match="labels"):
+        fit_model(x, ["cage"] * len(y))
+
+
+def test_features_are_ratios_the_gain_does_not_change():
+    rng = np.random.default_rng(3)
+    fs, fr = 12e3, 29.95
+    t = np.arange(int(2 * fs)) / fs
+    x = rng.normal(0, 1, t.size) + 3 * np.sin(2 * np.pi * 3000 * t) * (1 + np.cos(2 * np.pi * 107.4 * t))
+    a, b = features(x, fs, "skf-6205-2rs-jem", fr), features(1000 * x, fs, "skf-6205-2rs-jem", fr)
+    # the same up to rounding through the filters (measured 1.4e-7 dB at most)
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-5)
+    # an amplitude modulation at BPFO (107.4 Hz = 3.5848 x 29.95 Hz): its envelope line stands out
+    assert a[NAMES.index("bpfo_h1_raw")] > 20 and a[NAMES.index("bpfi_h1_raw")] < 10
+
+
+@pytest.mark.skipif(not (DATA / "cwru" / "130.mat").is_file(), reason="../shared/data/cwru absent")
+def test_simulated_and_measured_outer_race_fault_show_the_same_family():
+    from bearingsim.calibration.rig import read_rig
+    from bearingsim.cli._simulate import run_from_options
+    from bearingsim.files import read_signal
+    from bearingsim.options import resolve
+
+    rig = read_rig(Path(__file__).resolve().parents[2] / "examples" / "cwru-de-rig.toml")
+    o = resolve(rig.options, {"rpm": 1796, "fault": "outer", "defect_width": "0.007 in",
+                              "defect_depth": "0.011 in", "defect_angle": "-90 deg", "duration": "1.1 s",
+                              "discard": "0.1 s"})
+    sim = run_from_options(o, structure=rig.structure)
+    meas = read_signal(DATA / "cwru" / "130.mat", fs=12000, channel="DE")
+    fs_sim = sim.sensor_fs
+    f_sim = features(sim.sensor, fs_sim, "skf-6205-2rs-jem", 1796 / 60)
+    f_meas = features(meas.samples[:int(12000 * 1.0)], 12000, "skf-6205-2rs-jem", meas.shaft_hz)
+    for f in (f_sim, f_meas):
+        raw = {fam: np.mean([f[NAMES.index(f"{fam}_h{k}_raw")] for k in (1, 2, 3)]) for fam in ("bpfo", "bpfi")}
+        # the outer-race comb clearly above the floor and above the inner-race one, in both
+        assert raw["bpfo"] > 20 and raw["bpfo"] > raw["bpfi"] + 10, raw
+    assert math.isfinite(f_sim[NAMES.index("kurtosis")])
