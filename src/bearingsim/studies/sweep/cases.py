@@ -133,8 +133,8 @@ def expand(sweep: Sweep, *, check: bool = True) -> tuple[Case, ...]:
     for combo in itertools.product(*[list(enumerate(v)) for v in grid_values]):
         for point in points:
             for repeat in range(sweep.repeats):
-                params = dict(sweep.base)
-                origin = {k: f"base.{k}" for k in params}
+                params = dict(sweep.defaults)  # the rig's options (if any) under [base]
+                origin = {k: sweep.origin(k) for k in params}
                 for key, (i, value) in zip(grid_keys, combo):
                     params[key] = value
                     origin[key] = f"vary.{key}[{i}]"
@@ -155,6 +155,8 @@ def expand(sweep: Sweep, *, check: bool = True) -> tuple[Case, ...]:
                 ident = {"schema": ID_SCHEMA, "params": json.loads(_canonical(params))}
                 if sweep.repeats > 1:
                     ident["repeat"] = repeat
+                if sweep.rig is not None:  # its modes are not in params: a changed rig file, new cases
+                    ident["rig"] = sweep.rig.sha256
                 case_id = _digest(json.dumps(ident, sort_keys=True))[:16]
                 if case_id in seen:
                     continue
@@ -163,8 +165,13 @@ def expand(sweep: Sweep, *, check: bool = True) -> tuple[Case, ...]:
                                   repeat, seed, MappingProxyType(origin)))
     if check:
         for case in cases:
-            build_inputs(case, sweep.config_dir)
+            build_inputs(case, sweep.config_dir, structure=rig_structure(sweep))
     return tuple(cases)
+
+
+def rig_structure(sweep: Sweep):
+    """The structure every case of a sweep runs on: its rig's modes, or None."""
+    return sweep.rig.structure if sweep.rig is not None else None
 
 
 @dataclass(frozen=True)
@@ -234,9 +241,10 @@ def _reraise(exc: InputError, case: Case, default_key: str | None = None):
     raise InputError(key_path(case, exc.field, default_key), exc.value, exc.allowed) from exc
 
 
-def build_inputs(case: Case, config_dir: str = ".") -> CaseInputs:
+def build_inputs(case: Case, config_dir: str = ".", *, structure=None) -> CaseInputs:
     """Build the bearing, operating point, defect and the keywords of ``simulate`` (solver,
     output, housing, slip, sensor) of one case, with :func:`bearingsim.options.build_run`.
+    On a rig (``structure``), the rig's modes carry the outer race, as ``simulate --rig`` does.
 
     The objects validate their own values; their :class:`InputError` is re-raised with the
     config path of the offending key in front (e.g. ``vary.defect_depth[2]: defect.depth``).
@@ -247,6 +255,8 @@ def build_inputs(case: Case, config_dir: str = ".") -> CaseInputs:
         The case.
     config_dir : str
         Folder against which a relative bearing ``.toml`` path is resolved.
+    structure : bearingsim.dynamics.structure.Structure, optional
+        A rig's structural modes (``[sweep] rig``), passed to ``simulate`` as ``housing``.
     """
     from bearingsim.options import build_run, complete
 
@@ -263,6 +273,8 @@ def build_inputs(case: Case, config_dir: str = ".") -> CaseInputs:
     except InputError as exc:
         _reraise(exc, case)
     options = dict(run.options)
+    if structure is not None:  # parse_sweep refused housing keys with a rig
+        options["housing"] = structure
     # every case of a dataset has the same signals: where the sweep sets `housing`, a case
     # without one records the housing's motion as what it is, zero (the outer race is fixed)
     pad = "housing" in case.params and options["housing"] is None

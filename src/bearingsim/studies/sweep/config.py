@@ -2,7 +2,9 @@
 
 Layout (every table but ``[base]`` optional; see docs/sweep.md)::
 
-    [sweep]            name, seed (master seed), repeats (copies of each case with own seeds)
+    [sweep]            name, seed (master seed), repeats (copies of each case with own seeds),
+                       rig (a calibrated rig file: its options under [base], its modes carry the
+                       outer race of every case)
     [base]             one value per key of params.PARAMS: the case every other case starts from
     [vary]             key = [values...]: a full grid (cartesian product, in file order)
     [sample]           n, seed, and key = {min, max, log} or {choices = [...]}: a Latin hypercube
@@ -13,8 +15,10 @@ Cases = grid points x hypercube points x repeats. Errors name the exact key path
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
+import os
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,10 +26,13 @@ from types import MappingProxyType
 from typing import Any, Mapping
 
 from bearingsim.errors import InputError
+from bearingsim.options import canonical
 from bearingsim.studies.sweep.params import DEFECT_KEYS, PARAMS
 
 TABLES = ("sweep", "base", "vary", "sample")
-SWEEP_KEYS = ("name", "description", "seed", "repeats")
+SWEEP_KEYS = ("name", "description", "seed", "repeats", "rig")
+#: Keys a sweep on a rig may not set: the rig's structural modes carry the outer race.
+HOUSING_KEYS = ("housing", "housing_mass", "housing_stiffness", "housing_damping")
 #: Most cases in one sweep [-]. Why: the driver validates and holds every case (about 0.25 ms
 #: and a few KB each: a dry run of 1e5 cases takes about 30 s on one core, of 1e6 several
 #: minutes), and the store keeps one chunk file per case and signal (1e5 cases of 4 signals
@@ -58,6 +65,38 @@ class Range:
 
 
 @dataclass(frozen=True)
+class RigRef:
+    """The calibrated rig a sweep runs on (``[sweep] rig = "path.toml"``).
+
+    Attributes
+    ----------
+    path : str
+        The path as written in the config (relative to the config's folder).
+    file : str
+        The resolved path of the rig file.
+    name : str
+        The rig's name (``[rig] name``).
+    text : str
+        The rig file as read (stored in the dataset's attributes).
+    sha256 : str
+        SHA-256 of the file's bytes (part of every case id: a changed rig file gives new cases).
+    options : mapping
+        The rig's simulate options, parsed as sweep values (canonical keys; SI, rev/min for rpm):
+        the lowest layer of every case, under ``[base]``, ``[vary]`` and ``[sample]``.
+    structure : bearingsim.dynamics.structure.Structure
+        The rig's structural modes, passed to ``simulate`` as ``housing=``.
+    """
+
+    path: str
+    file: str
+    name: str
+    text: str
+    sha256: str
+    options: Mapping[str, Any]
+    structure: Any
+
+
+@dataclass(frozen=True)
 class Sweep:
     """A validated sweep specification (immutable).
 
@@ -85,6 +124,10 @@ class Sweep:
         The config as parsed from TOML (JSON-able).
     config_dir : str
         Folder of the config file (relative bearing .toml paths are resolved against it).
+    description : str
+        ``[sweep].description``.
+    rig : RigRef or None
+        The calibrated rig every case runs on (``[sweep].rig``), or None.
     """
 
     name: str
@@ -99,6 +142,14 @@ class Sweep:
     parsed: Mapping[str, Any]
     config_dir: str
     description: str = ""
+    rig: RigRef | None = None
+
+    @property
+    def defaults(self) -> Mapping[str, Any]:
+        """The values every case starts from: the rig's options (if any) under ``[base]``."""
+        if self.rig is None:
+            return self.base
+        return MappingProxyType({**self.rig.options, **self.base})
 
     @property
     def varied(self) -> tuple[str, ...]:
@@ -118,8 +169,54 @@ class Sweep:
         return json.dumps(_plain(self.parsed), sort_keys=False, default=str)
 
     def origin(self, key: str) -> str:
-        """Config table a key's value comes from (``vary.KEY``, ``sample.KEY`` or ``base.KEY``)."""
-        return _origin(self.grid, self.ranges, key)
+        """Config table a key's value comes from (``vary.KEY``, ``sample.KEY``, ``base.KEY``, or
+        ``sweep.rig (FILE): rig.options.KEY`` for a value only the rig file sets)."""
+        path = _origin(self.grid, self.ranges, key)
+        if path == f"base.{key}" and key not in self.base and self.rig is not None and key in self.rig.options:
+            return rig_origin(self.rig, key)
+        return path
+
+
+def rig_origin(rig: RigRef, key: str) -> str:
+    """Config path of a value the rig file sets (``sweep.rig (cwru-de-rig.toml): rig.options.fs``)."""
+    return f"sweep.rig ({rig.path}): rig.options.{key}"
+
+
+def load_rig(value, config_dir: str) -> RigRef:
+    """Read the rig file of ``[sweep] rig`` (relative to ``config_dir``) into a :class:`RigRef`.
+
+    Its options are parsed as sweep values (an error names ``sweep.rig (FILE): rig.options.KEY``);
+    a relative bearing ``.toml`` of the rig (relative to the rig file) is stored relative to the
+    config's folder, so that case ids do not depend on where the folders are.
+    """
+    from bearingsim.calibration.rig import read_rig
+
+    if not isinstance(value, str) or not value.strip():
+        raise InputError("sweep.rig", value, "the path of a rig file (bearingsim calibrate writes one), "
+                         "relative to the sweep config's folder")
+    file = Path(config_dir) / value.strip()
+    if not file.is_file():
+        raise InputError("sweep.rig", value, f"an existing rig .toml file (relative to {config_dir})")
+    try:
+        raw = file.read_bytes()
+        rig = read_rig(file)
+    except InputError as exc:
+        raise InputError(f"sweep.rig ({value}): {exc.field}", exc.value, exc.allowed) from exc
+    except OSError as exc:
+        raise InputError("sweep.rig", value, f"a readable rig file ({exc})") from exc
+    ref = RigRef(value.strip(), str(file), rig.name, raw.decode("utf-8", errors="replace"),
+                 hashlib.sha256(raw).hexdigest(), MappingProxyType({}), rig.structure)
+    options: dict[str, Any] = {}
+    for key, raw_value in rig.options.items():
+        name = canonical(key)  # Rig checked that every key is an option, and not a run's
+        path = rig_origin(ref, key)
+        if name in options:
+            raise InputError(path, raw_value, f"one spelling of {name} per rig file")
+        options[name] = PARAMS[name].parse(raw_value, path)
+    bearing = options.get("bearing")
+    if isinstance(bearing, str) and bearing.lower().endswith(".toml"):
+        options["bearing"] = os.path.relpath(Path(bearing).resolve(), Path(config_dir).resolve())
+    return RigRef(ref.path, ref.file, ref.name, ref.text, ref.sha256, MappingProxyType(options), ref.structure)
 
 
 def _plain(obj):
@@ -201,6 +298,7 @@ def parse_sweep(text: str, *, name: str = "sweep", config_dir: str = ".") -> Swe
         raise InputError("sweep.description", description, "a string")
     seed = _int(head.get("seed", 0), "sweep.seed", 0)
     repeats = _int(head.get("repeats", 1), "sweep.repeats", 1)
+    rig = load_rig(head["rig"], config_dir) if "rig" in head else None
 
     if "base" not in data:
         raise InputError("base", None, "a [base] table with at least the bearing, e.g. bearing = 'skf-7202-bep'")
@@ -210,7 +308,7 @@ def parse_sweep(text: str, *, name: str = "sweep", config_dir: str = ".") -> Swe
         if isinstance(value, (list, dict)):
             raise InputError(f"base.{key}", value, "a single value (put lists under [vary])")
         base[key] = param.parse(value, f"base.{key}")
-    if "bearing" not in base:
+    if "bearing" not in base and not (rig is not None and "bearing" in rig.options):
         raise InputError("base.bearing", None, "a catalog bearing name, e.g. 'skf-7202-bep'")
 
     grid: list[tuple[str, tuple]] = []
@@ -250,6 +348,14 @@ def parse_sweep(text: str, *, name: str = "sweep", config_dir: str = ".") -> Swe
         if not ranges:
             raise InputError("sample", sample, "at least one key with a range, e.g. rpm = {min = 1000, max = 3000}")
 
+    if rig is not None:
+        for key in HOUSING_KEYS:
+            if key in base or key in dict(grid) or any(r.name == key for r in ranges):
+                path = _origin(grid, ranges, key)
+                raise InputError(path, base.get(key, "(values)"),
+                                 f"nothing with sweep.rig = {rig.path!r} (the rig's modes carry the outer race, two-way "
+                                 f"coupled): drop {key}, or sweep.rig")
+
     varied = {k for k, _ in grid} | {r.name for r in ranges}
     faults = {base.get("fault", "healthy")}
     faults |= set(dict(grid).get("fault", ()))
@@ -266,15 +372,15 @@ def parse_sweep(text: str, *, name: str = "sweep", config_dir: str = ".") -> Swe
                              "set base.cage_angle0 = 'random' (each repeat draws its own from its seed)")
 
     sweep = Sweep(sweep_name.strip(), MappingProxyType(base), tuple(grid), tuple(ranges), sample_n,
-                  sample_seed, seed, repeats, text, MappingProxyType(data), config_dir, description)
+                  sample_seed, seed, repeats, text, MappingProxyType(data), config_dir, description, rig)
     if sweep.n_points > MAX_CASES:
         raise InputError("vary", f"{sweep.n_points} cases", f"at most {MAX_CASES} cases per sweep (split a larger "
                          "study into several sweeps, e.g. along one [vary] key; see docs/sweep.md)")
-    _check_time_axis(base)
+    _check_time_axis(sweep.defaults, sweep.origin)
     return sweep
 
 
-def _check_time_axis(base: Mapping[str, Any]) -> None:
+def _check_time_axis(base: Mapping[str, Any], origin=lambda key: f"base.{key}") -> None:
     """The shared time axis ([base] duration, fs, discard, else simulate's defaults) checked now,
     so that a bad one is a bad-input error (exit 2) rather than every case failing at run time."""
     import inspect
@@ -286,7 +392,7 @@ def _check_time_axis(base: Mapping[str, Any]) -> None:
     try:
         check_time_axis(values["duration"], values["fs"], values["discard"])
     except InputError as exc:
-        raise InputError(f"base.{exc.field}", exc.value, exc.allowed) from exc
+        raise InputError(origin(exc.field), exc.value, exc.allowed) from exc
 
 
 def _origin(grid, ranges, key: str) -> str:
