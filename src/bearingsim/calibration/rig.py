@@ -64,9 +64,13 @@ class Rig:
 
         doc = {"rig": {"name": self.name, "bearingsim_version": __version__, "options": dict(self.options),
                        "modes": [m.to_dict() for m in self.structure.modes]}}
+        head = "# A rig file (bearingsim.calibration.rig), read by bearingsim simulate --rig.\n"
         if self.fit:
             doc["rig"]["fit"] = _plain(self.fit)
-        return tomli_w.dumps(doc)
+            head += (f"# Written by bearingsim calibrate {self.fit.get('config', '')} (deterministic: rerunning it "
+                     "rewrites this file);\n# what the fitted values mean and how far to trust them: "
+                     "docs/realism.md.\n")
+        return head + tomli_w.dumps(doc)
 
 
 def _plain(obj):
