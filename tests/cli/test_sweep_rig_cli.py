@@ -68,7 +68,7 @@ def test_a_rig_case_is_simulate_rig(cli, rig_sweep, tmp_path):
     ds = xr.open_zarr(out)
     assert ds["accel_y"].dims == ("case", "sensor_time") and ds.sizes["sensor_time"] == 501
     assert ds.attrs["rig_toml"] == RIG and ds.attrs["rig_file"] == "rig.toml" and ds.attrs["rig_name"] == "tiny"
-    assert ds.attrs["rig_sha256"] == hashlib.sha256(RIG.encode()).hexdigest()
+    assert ds.attrs["rig_sha256"] == hashlib.sha256(RIG.encode()).hexdigest() and len(ds.attrs["rig_digest"]) == 64
     for i in (0, 3):  # a healthy and an outer-race case
         case = ds.isel(case=i)
         fault = str(case["fault"].values)
@@ -82,6 +82,9 @@ def test_a_rig_case_is_simulate_rig(cli, rig_sweep, tmp_path):
         with xr.open_dataset(nc) as direct:
             for name in ("accel_y", "acceleration_y", "housing_acceleration_y", "displacement_x"):
                 assert np.array_equal(case[name].values, direct[name].values), (i, name)
+    again = cli("sweep", rig_sweep, "--out", out, "--workers", "0", "--no-progress")
+    assert again.code == 0 and "nothing computed, 4 already done" in again.out
+    (tmp_path / "rig.toml").write_text("# a new header\n" + RIG)  # the same rig: resumed
     again = cli("sweep", rig_sweep, "--out", out, "--workers", "0", "--no-progress")
     assert again.code == 0 and "nothing computed, 4 already done" in again.out
     (tmp_path / "rig.toml").write_text(RIG.replace("0.03", "0.04"))  # a recalibrated rig: new cases

@@ -75,6 +75,10 @@ def test_case_ids_carry_the_rig_file(files, tmp_path):
     ids = [c.case_id for c in expand(load_sweep(files()))]
     again = [c.case_id for c in expand(load_sweep(files()))]
     changed = [c.case_id for c in expand(load_sweep(files(rig=RIG.replace("0.03", "0.04"))))]
+    # comments, [rig.fit] and spellings are not what the cases run on
+    cosmetic = [c.case_id for c in expand(load_sweep(files(rig="# a header\n" + RIG.replace('"20 kHz"', "20000")
+                                                            + "[rig.fit]\npasses = 3\n")))]
+    assert cosmetic == ids
     without = [c.case_id for c in expand(load_sweep(files(SWEEP.replace('rig = "rig.toml"', "")
                                                           + 'bearing = "skf-6205-2rs-jem"\n')))]
     assert ids == again and ids != changed and ids != without

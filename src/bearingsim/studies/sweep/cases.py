@@ -155,8 +155,8 @@ def expand(sweep: Sweep, *, check: bool = True) -> tuple[Case, ...]:
                 ident = {"schema": ID_SCHEMA, "params": json.loads(_canonical(params))}
                 if sweep.repeats > 1:
                     ident["repeat"] = repeat
-                if sweep.rig is not None:  # its modes are not in params: a changed rig file, new cases
-                    ident["rig"] = sweep.rig.sha256
+                if sweep.rig is not None:  # its modes are not in params: another rig, new cases
+                    ident["rig"] = sweep.rig.digest
                 case_id = _digest(json.dumps(ident, sort_keys=True))[:16]
                 if case_id in seen:
                     continue

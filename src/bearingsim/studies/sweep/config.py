@@ -79,7 +79,11 @@ class RigRef:
     text : str
         The rig file as read (stored in the dataset's attributes).
     sha256 : str
-        SHA-256 of the file's bytes (part of every case id: a changed rig file gives new cases).
+        SHA-256 of the file's bytes (recorded with the dataset).
+    digest : str
+        SHA-256 of what the cases run on: the rig's parsed options and its modes (JSON, sorted
+        keys). Part of every case id: a rig with other values or modes gives new cases, while
+        comments, ``[rig.fit]`` or the spelling of a value do not.
     options : mapping
         The rig's simulate options, parsed as sweep values (canonical keys; SI, rev/min for rpm):
         the lowest layer of every case, under ``[base]``, ``[vary]`` and ``[sample]``.
@@ -94,6 +98,7 @@ class RigRef:
     sha256: str
     options: Mapping[str, Any]
     structure: Any
+    digest: str = ""
 
 
 @dataclass(frozen=True)
@@ -216,7 +221,10 @@ def load_rig(value, config_dir: str) -> RigRef:
     bearing = options.get("bearing")
     if isinstance(bearing, str) and bearing.lower().endswith(".toml"):
         options["bearing"] = os.path.relpath(Path(bearing).resolve(), Path(config_dir).resolve())
-    return RigRef(ref.path, ref.file, ref.name, ref.text, ref.sha256, MappingProxyType(options), ref.structure)
+    model = {"options": options, "modes": [m.to_dict() for m in rig.structure.modes]}
+    digest = hashlib.sha256(json.dumps(model, sort_keys=True).encode()).hexdigest()
+    return RigRef(ref.path, ref.file, ref.name, ref.text, ref.sha256, MappingProxyType(options), ref.structure,
+                  digest)
 
 
 def _plain(obj):

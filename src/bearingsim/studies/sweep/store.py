@@ -532,7 +532,7 @@ def _create(path: Path, sweep: Sweep, cases: tuple[Case, ...], windowing: Window
     })
     if sweep.rig is not None:  # the dataset carries its inputs: the rig file as read, and its hash
         ds.attrs.update({"rig_file": sweep.rig.path, "rig_name": sweep.rig.name, "rig_sha256": sweep.rig.sha256,
-                         "rig_toml": sweep.rig.text})
+                         "rig_digest": sweep.rig.digest, "rig_toml": sweep.rig.text})
     path = path.resolve()  # a symlinked alias creates its target (stale temps are found there)
     tmp = path.parent / f".{path.name}.tmp-{os.getpid()}"
     if tmp.exists():
@@ -566,13 +566,13 @@ def _check_resume(path: Path, sweep: Sweep, cases: tuple[Case, ...], windowing: 
             raise InputError("--out", str(path), f"a new path or a bearingsim sweep dataset ({exc})") from exc
     if attrs.get("format") != FORMAT:
         raise InputError("--out", str(path), "a new path (this folder is not a bearingsim sweep dataset)")
-    rig_sha = sweep.rig.sha256 if sweep.rig is not None else None
-    if attrs.get("rig_sha256") != rig_sha:
-        have = f"rig file {attrs.get('rig_file')!r} (sha256 {attrs['rig_sha256'][:12]}...)" \
-            if attrs.get("rig_sha256") else "no rig"
-        want = f"sweep.rig {sweep.rig.path!r} (sha256 {rig_sha[:12]}...)" if rig_sha else "no rig"
-        raise InputError("--out", str(path), f"a new path: it was made with {have}, this config has {want}; "
-                         "resume needs the same rig file")
+    rig_digest = sweep.rig.digest if sweep.rig is not None else None
+    if attrs.get("rig_digest") != rig_digest:  # the rig's options and modes, not its comments
+        have = f"rig file {attrs.get('rig_file')!r} (digest {attrs['rig_digest'][:12]}...)" \
+            if attrs.get("rig_digest") else "no rig"
+        want = f"sweep.rig {sweep.rig.path!r} (digest {rig_digest[:12]}...)" if rig_digest else "no rig"
+        raise InputError("--out", str(path), f"a new path: it was made with {have}, this config has {want} "
+                         "(other rig options or modes); resume needs the same rig")
     if attrs.get("fingerprint") != fingerprint(cases):
         raise InputError("--out", str(path), "a new path: it holds another sweep (its cases differ from this "
                          "config's); resume needs the same config")
