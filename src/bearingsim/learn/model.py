@@ -25,9 +25,10 @@ from bearingsim.errors import InputError
 FORMAT = "bearingsim-classifier"
 #: The diagnoses a model gives (a healthy case is "none", as bearingsim diagnose says).
 CLASSES = ("none", "outer", "inner", "ball")
-#: Inverse regularisation strength of the logistic regression (scikit-learn's C): the default 1
-#: on standardised features; cross-validated scores at 0.1 and 10 are printed by ``train``.
-C = 1.0
+#: Inverse regularisation strengths tried (scikit-learn's C, on standardised features): the one
+#: with the best cross-validated accuracy on the *training* (simulated) set is kept, a tie going
+#: to the smaller C (the stronger regularisation, the smoother model); real records play no part.
+C_GRID = (0.1, 1.0, 10.0)
 
 
 @dataclass(frozen=True)
@@ -67,9 +68,9 @@ def _digest(payload: dict) -> str:
 
 
 def fit_model(x, labels, *, folds: int = 5, seed: int = 0, training: dict | None = None) -> Model:
-    """Train on feature rows ``x`` (n, n_features) with labels in :data:`CLASSES`; the stratified
-    ``folds``-fold cross-validated accuracy, confusion and the same at C / 10 and 10 C go into
-    ``training["cross_validation"]``."""
+    """Train on feature rows ``x`` (n, n_features) with labels in :data:`CLASSES`: the stratified
+    ``folds``-fold cross-validated accuracy and confusion at every C of :data:`C_GRID` go into
+    ``training["cross_validation"]``, and the model is fitted on all rows at the best C."""
     from sklearn.linear_model import LogisticRegression
     from sklearn.metrics import confusion_matrix
     from sklearn.model_selection import StratifiedKFold, cross_val_predict
@@ -94,11 +95,15 @@ def fit_model(x, labels, *, folds: int = 5, seed: int = 0, training: dict | None
         return make_pipeline(StandardScaler(), LogisticRegression(C=c, max_iter=5000))
 
     cv = {}
-    for c in (C / 10, C, 10 * C):
+    best = None
+    for c in C_GRID:
         pred = cross_val_predict(pipe(c), x, y, cv=StratifiedKFold(k, shuffle=True, random_state=seed))
-        cv[f"C={c:g}"] = {"accuracy": float(np.mean(pred == y)), "folds": k,
+        acc = float(np.mean(pred == y))
+        cv[f"C={c:g}"] = {"accuracy": acc, "folds": k,
                           "confusion": confusion_matrix(y, pred, labels=present).tolist(), "labels": present}
-    final = pipe(C).fit(x, y)
+        if best is None or acc > best[1]:
+            best = (c, acc)
+    final = pipe(best[0]).fit(x, y)
     scaler, lr = final[0], final[1]
     # one row per class of CLASSES present, in the order scikit-learn holds them
     classes = tuple(str(c) for c in lr.classes_)
@@ -107,7 +112,7 @@ def fit_model(x, labels, *, folds: int = 5, seed: int = 0, training: dict | None
         coef = np.vstack([np.zeros_like(coef[0]), coef[0]])
         intercept = np.array([0.0, intercept[0]])
     info = dict(training or {})
-    info.update(n_cases=int(y.size), counts={c: int(np.sum(y == c)) for c in present}, C=C,
+    info.update(n_cases=int(y.size), counts={c: int(np.sum(y == c)) for c in present}, C=best[0],
                 cross_validation=cv, classifier="scikit-learn LogisticRegression (multinomial) + StandardScaler")
     scale = np.where(scaler.scale_ > 0, scaler.scale_, 1.0)
     return Model(classes, np.asarray(scaler.mean_, float), np.asarray(scale, float), np.asarray(coef, float),
