@@ -37,8 +37,9 @@ def dataset_features(path, *, progress: bool = False) -> tuple[np.ndarray, list[
         if need not in ds.variables:
             raise InputError("dataset", str(path), f"a sweep dataset with '{need}' (a sensor in the sweep's base)")
     fs = 1.0 / float(ds["sensor_time"][1] - ds["sensor_time"][0])
-    status = ds["status"].values.astype(str)
-    labels = ds["label"].values.astype(str)
+    # text variables are numpy StringDType in the store: tolist() gives str for any numpy
+    status = [str(v) for v in ds["status"].values.tolist()]
+    labels = [str(v) for v in ds["label"].values.tolist()]
     records = ds["case_record"].values
     rows, ys, skipped = [], [], {}
     bearings: dict = {}
