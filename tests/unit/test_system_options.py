@@ -128,3 +128,19 @@ def test_housing_defaults_and_validation():
         Slip(jitter=0.5)
     with pytest.raises(InputError, match="slip.speed_kind"):
         Slip(speed_kind="wobbly")
+
+
+def test_a_rough_race_with_jittered_balls_starts_from_a_near_balance():
+    # a sim-to-real sweep case (examples/sim2real-cwru-de.toml, case 69) whose root finders stop
+    # at 1e-3 of the load: it starts from there (system.APPROXIMATE_START) instead of failing
+    from bearingsim.dynamics.sources import Roughness
+    from bearingsim.dynamics.system import APPROXIMATE_START
+
+    m = build_system(B, shaft_hz=1751.8178181811784 / 60, supported_mass=3.0, balls="inertial", damping=234.0,
+                     slip=Slip(jitter=0.014401987189957971, seed=734759051),
+                     sources=[Roughness(r, 3.665858474184584e-09, 50e-6, 1473882018) for r in ("outer", "inner")],
+                     cage_angle0=4.5552455176614055, t_end=1.3)
+    y0 = m.equilibrium()
+    h = m.n_positions
+    force = np.abs(m.rhs_numpy(0.0, y0)[h:h + 2]).max() * m.inner_mass
+    assert force < APPROXIMATE_START * m.inner_mass * 9.80665

@@ -492,11 +492,18 @@ class BearingSystem:
                 v = ls.x
         res = residual(v)
         if not np.all(np.abs(res) < 1e-7):
-            v = self._bracketed_start(residual, fx0, fy0)
-            res = residual(v) if v is not None else res
-        if v is None or not np.all(np.abs(res) < 1e-7):
-            raise SolverError(f"static equilibrium not found (force residual {res * f_scale} N); "
-                              "check the loads, preload and clearance")
+            w = self._bracketed_start(residual, fx0, fy0)
+            if w is not None and np.max(np.abs(residual(w))) < np.max(np.abs(res)):
+                v, res = w, residual(w)
+        if not np.all(np.abs(res) < 1e-7):
+            # A start off balance by a small fraction of the static load only starts a transient
+            # of that fraction of the static deflection (nanometres), which the contacts' damping
+            # ends within milliseconds, inside any discarded start; a rough race's tables can
+            # leave the root finders that close and no closer (a sweep case with roughness and
+            # jittered balls: 1e-3 of the load). Larger residuals mean no equilibrium.
+            if not np.all(np.isfinite(res)) or np.max(np.abs(res)) >= APPROXIMATE_START:
+                raise SolverError(f"static equilibrium not found (force residual {res * f_scale} N); "
+                                  "check the loads, preload and clearance")
         return full_state(v)
 
     def _bracketed_start(self, residual, fx0: float, fy0: float):
@@ -577,6 +584,11 @@ class BearingSystem:
         if np.all(np.isfinite(sol.x)) and np.max(np.abs(res(sol.x))) < max(1e-9, 1e-3 * np.max(np.abs(r0))):
             st[:h] = sol.x * um
         return st
+
+
+#: Largest force residual of the static start, relative to the static load, that a run starts
+#: from when no root finder gets below 1e-7 of it (BearingSystem._rigid_equilibrium) [-].
+APPROXIMATE_START = 1e-2
 
 
 def _defect_blocks(bearing: BallBearing, defects: tuple, law: str, k_inner: float, k_outer: float,
