@@ -95,6 +95,9 @@ def main() -> int:
                      "sim_confidence": float(m.probabilities(f)[0].max()), "diagnose": d.diagnosis})
     x = np.asarray(feats)
     y = [r["fault"] for r in rows]
+    import warnings
+
+    warnings.filterwarnings("ignore", message="The least populated class")  # one healthy real record
     for i in range(len(rows)):  # leave-one-out on the real records
         keep = [j for j in range(len(rows)) if j != i]
         m = fit_model(x[keep], [y[j] for j in keep], folds=5)
