@@ -173,6 +173,8 @@ _PARTS = {
     # analysis layer
     "spectrum": ("harris1978use", "grandke1983interpolation", "smith1987parshl"),
     "psd": ("welch1967use",),
+    # a classifier trained on simulation (learn/): features and the model
+    "learn": ("randall2011rolling", "antoni2007fast", "welch1967use", "hastie2009elements"),
     # measured-side signatures (analysis/signature.py)
     "signature": ("welch1967use", "percival1993spectral", "randall2011rolling", "ewins2000modal"),
     "envelope": ("randall2011rolling",),
