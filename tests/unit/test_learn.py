@@ -13,7 +13,6 @@ from bearingsim.errors import InputError
 from bearingsim.learn.features import NAMES, features
 from bearingsim.learn.model import CLASSES, _digest, fit_model, load_model, save_model
 
-DATA = Path(__file__).resolve().parents[3] / "shared" / "data"
 
 
 def _clusters(n=40, seed=0):
@@ -84,8 +83,7 @@ def test_features_are_ratios_the_gain_does_not_change():
     assert a[NAMES.index("bpfo_h1_raw")] > 20 and a[NAMES.index("bpfi_h1_raw")] < 10
 
 
-@pytest.mark.skipif(not (DATA / "cwru" / "130.mat").is_file(), reason="../shared/data/cwru absent")
-def test_simulated_and_measured_outer_race_fault_show_the_same_family():
+def test_simulated_and_measured_outer_race_fault_show_the_same_family(data_dir):
     from bearingsim.calibration.rig import read_rig
     from bearingsim.cli._simulate import run_from_options
     from bearingsim.files import read_signal
@@ -96,7 +94,7 @@ def test_simulated_and_measured_outer_race_fault_show_the_same_family():
                               "defect_depth": "0.011 in", "defect_angle": "-90 deg", "duration": "1.1 s",
                               "discard": "0.1 s"})
     sim = run_from_options(o, structure=rig.structure)
-    meas = read_signal(DATA / "cwru" / "130.mat", fs=12000, channel="DE")
+    meas = read_signal(data_dir / "cwru" / "130.mat", fs=12000, channel="DE")
     fs_sim = sim.sensor_fs
     f_sim = features(sim.sensor, fs_sim, "skf-6205-2rs-jem", 1796 / 60)
     f_meas = features(meas.samples[:int(12000 * 1.0)], 12000, "skf-6205-2rs-jem", meas.shaft_hz)
