@@ -114,7 +114,7 @@ def test_ball_pit_on_a_random_track_engages_in_the_hat_box_fraction_of_spins():
     from bearingsim.bearing.contact import ball_race_contact
     from bearingsim.dynamics.sources import reference_load
 
-    load = reference_load(B, 3.0 * 9.80665 + 0.0 * (B.inner_race_mass + B.cage_mass) * 9.80665, 0.0)
+    load = reference_load(B, (3.0 + B.inner_race_mass + B.cage_mass) * 9.80665, 0.0)  # the weight it carries
     p = m.blocks[0].gate.mean()
     across = max(float(ball_race_contact(B, r).semi_axes(load)[0]) for r in ("outer", "inner"))
     expected = track_probability(pit.width, B.ball_diameter, across)

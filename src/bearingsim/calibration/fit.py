@@ -126,11 +126,11 @@ def accelerance(f, modes) -> np.ndarray:
     """Seat-to-sensor accelerance sum_k g_k (-omega^2 / m_k) / (omega_k^2 - omega^2 +
     2 i zeta_k omega_k omega) of (f_k, zeta_k, m_k, g_k) tuples (Ewins 2000, Ch. 2;
     dynamics/structure.py) [m/s^2 / N]."""
-    w = 2 * np.pi * np.asarray(f, dtype=float)
-    h = np.zeros(w.shape, dtype=complex)
+    from bearingsim.dynamics.transfer import mode_accelerance
+
+    h = np.zeros(np.shape(f), dtype=complex)
     for fk, zk, mk, gk in modes:
-        wk = 2 * math.pi * fk
-        h += gk * (-w**2 / mk) / (wk**2 - w**2 + 2j * zk * wk * w)
+        h += mode_accelerance(f, fk, zk, gk / mk)
     return h
 
 

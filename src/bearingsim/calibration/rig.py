@@ -97,16 +97,11 @@ def read_rig(path) -> Rig:
     modes = rig.get("modes")
     if not isinstance(modes, list) or not modes:
         raise InputError("rig.modes", modes, "a list [[rig.modes]] of {frequency, damping_ratio, mass}")
-    structure = Structure(tuple(StructuralMode.from_dict(m) if isinstance(m, dict)
-                                else _bad_mode(m) for m in modes))
+    structure = Structure(tuple(StructuralMode.from_dict(m) for m in modes))
     bearing = options.get("bearing")
     if isinstance(bearing, str) and bearing.lower().endswith(".toml") and not Path(bearing).is_absolute():
         options = {**options, "bearing": str(p.parent / bearing)}  # relative to the rig file
     return Rig(str(rig.get("name", p.stem)), dict(options), structure, dict(rig.get("fit", {})))
-
-
-def _bad_mode(m):
-    raise InputError("rig.modes", m, "tables {frequency, damping_ratio, mass}")
 
 
 def write_rig(rig: Rig, path) -> None:

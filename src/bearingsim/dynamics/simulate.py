@@ -252,11 +252,17 @@ def solve_system(system: BearingSystem, solver: Solver, output: Output, *, progr
     der = np.asarray(res.derivatives)
     # the output channels, in this order: x, y, vx, vy, ax, ay (, xo, yo, axo, ayo (, sx, sy)), the
     # seat's the sum over the modes, the sensor's weighted by the gains. Slices of the recorded
-    # arrays (views: no copy of a 2 MHz record) unless every state is recorded or there are modes
+    # arrays (views: no copy of a 2 MHz record) unless every state is recorded or there are
+    # several modes to add
     cols = [st[:, rec_states.index(i)] for i in base + hous_states]
     chans = cols[:4] + [der[:, 0], der[:, 1]]
+
+    def modal_sum(parts):  # one mode: its own column (a view), several: their sum
+        return parts[0] if len(parts) == 1 else np.sum(parts, axis=0)
+
     if housing:
-        chans += [sum(cols[4::2]), sum(cols[5::2]), sum(der[:, 2::2].T), sum(der[:, 3::2].T)]
+        chans += [modal_sum(cols[4::2]), modal_sum(cols[5::2]), modal_sum(der[:, 2::2].T),
+                  modal_sum(der[:, 3::2].T)]
         if not at_seat:
             chans += [sum(g * a for g, a in zip(gains, der[:, 2::2].T)),
                       sum(g * a for g, a in zip(gains, der[:, 3::2].T))]

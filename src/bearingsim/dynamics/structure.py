@@ -97,6 +97,8 @@ class StructuralMode:
     @classmethod
     def from_dict(cls, d: dict) -> "StructuralMode":
         """From ``{frequency, damping_ratio, mass[, sensor_gain]}`` (as :meth:`to_dict` writes)."""
+        if not isinstance(d, dict):
+            raise InputError("mode", d, "a table {frequency, damping_ratio, mass[, sensor_gain]}")
         allowed = {"frequency", "damping_ratio", "mass", "sensor_gain"}
         extra = set(d) - allowed
         if extra:

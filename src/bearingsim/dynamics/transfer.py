@@ -66,6 +66,15 @@ __all__ = ["Mode", "ModalPath", "MeasuredFRF", "housing_force", "housing_force_o
 MIN_RATE_RATIO = 10.0
 
 
+def mode_accelerance(freq, frequency: float, damping_ratio: float, constant: float) -> np.ndarray:
+    """-omega^2 A / (omega_k^2 - omega^2 + 2 i zeta_k omega_k omega) of one mode at ``freq``
+    [Hz] (Ewins 2000, Ch. 2; module docstring) [m/s^2 / N]. No checks: the callers hold
+    validated modes."""
+    w = 2 * np.pi * np.asarray(freq, dtype=float)
+    wk = 2 * math.pi * frequency
+    return -w**2 * constant / (wk**2 - w**2 + 2j * damping_ratio * wk * w)
+
+
 def _check_fs(fs) -> float:
     return number("fs", fs, "a positive sampling rate [Hz]", low=0.0, strict=True)
 
@@ -121,9 +130,7 @@ class Mode:
     def accelerance(self, freq) -> np.ndarray:
         """-omega^2 A_k / (omega_k^2 - omega^2 + 2 i zeta_k omega_k omega) at ``freq`` [Hz]
         (Ewins 2000, Ch. 2) [m/s^2 / N]."""
-        w = 2 * np.pi * np.asarray(freq, dtype=float)
-        wk = 2 * math.pi * self.frequency
-        return -w**2 * self.constant / (wk**2 - w**2 + 2j * self.damping_ratio * wk * w)
+        return mode_accelerance(freq, self.frequency, self.damping_ratio, self.constant)
 
     def section(self, fs: float) -> np.ndarray:
         """The mode as one digital second-order section ``[b0, b1, b2, 1, a1, a2]`` at ``fs``
