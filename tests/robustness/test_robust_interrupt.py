@@ -116,20 +116,38 @@ def test_signal_during_sweep_stops_workers_and_releases_the_lock(tmp_path, sig, 
     assert not list(out.rglob("*.partial"))
 
 
-@pytest.mark.parametrize("delay", [0.05, 0.1, 0.2, 0.4])
+@pytest.mark.parametrize("delay", [0.0, 0.05, 0.1, 0.2])
 def test_ctrl_c_while_the_command_line_starts_is_one_line(delay):
     # The console script imports its libraries before main() can install its handlers; a Ctrl-C
-    # then used to print a traceback. The entry point (bearingsim._entry) catches it.
+    # then used to print a traceback. The entry point (bearingsim._entry) catches it. Python's own
+    # start-up (site, .pth files) comes before any of our code and nothing can catch a Ctrl-C there
+    # ("Fatal Python error: init_import_site" on a machine whose site-packages import certifi), so
+    # the signal is sent `delay` after the child reports, through -X importtime on its stderr, that
+    # it has imported bearingsim._entry: no guess at how long another machine's start-up takes.
     import shutil
 
     exe = shutil.which("bearingsim")
     if exe is None:
         pytest.skip("the bearingsim console script is not installed in this environment")
+    env = dict(os.environ, PYTHONPROFILEIMPORTTIME="1")
     p = subprocess.Popen([exe, "frequencies", "--bearing", "6205", "--rpm", "1500"], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
-    time.sleep(delay)
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=30)
+                         stderr=subprocess.PIPE, text=True, env=env)
+    seen = []
+    try:
+        for line in p.stderr:
+            seen.append(line)
+            if line.startswith("import time:") and line.rstrip().endswith("bearingsim._entry"):
+                break
+        else:
+            raise AssertionError("bearingsim._entry never imported:\n" + "".join(seen)[-3000:])
+        time.sleep(delay)
+        p.send_signal(signal.SIGINT)
+        out, rest = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait(timeout=10)
+    err = "".join(ln for ln in (seen + rest.splitlines(keepends=True)) if not ln.startswith("import time:"))
     assert "Traceback" not in err, err
     if p.returncode != 0:  # it may have finished first
         assert p.returncode == 130, (p.returncode, err)
