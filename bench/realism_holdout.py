@@ -8,8 +8,8 @@ with the calibrated theta, noise floor included, and compared with
 family's squared-envelope harmonics 1-3, dB re 1 (m/s^2)^2).
 
 (a) Fan-end rig (examples/cwru-fe-calibration.toml: 97 FE healthy, 278 inner, 282 ball, 294
-    outer @6, all 0 hp / 0.007 in): the 41 other fan-end records (loads 0-3 hp, 0.007-0.021 in,
-    outer race at 3, 6, 12 o'clock). Medians per fault type and overall, and the fraction within
+    outer @6, 298 outer @3, all 0 hp / 0.007 in, and a fitted rotating load): the 41 other
+    fan-end records (loads 0-3 hp, 0.007-0.021 in, outer race at 3, 6, 12 o'clock). Medians per fault type and overall, and the fraction within
     +-3 dB (rms) and +-6 dB (median of the envelope harmonics 1-3), the issue's targets. Also the
     FE channel of 105/118/130 (the fan-end bearing healthy, but the drive-end fault's vibration
     on it) against the rig's healthy prediction.
@@ -55,6 +55,7 @@ DE_CONFIG = ROOT / "examples" / "cwru-de-calibration.toml"
 #: Outer-race positions of the CWRU records as defect angles (catalog.CWRU_OUTER_POSITIONS).
 ANGLE = {"3": "0 deg", "6": "-90 deg", "12": "90 deg"}
 RMS_TARGET_DB, ENV_TARGET_DB = 3.0, 6.0
+
 SEGMENTS = 8
 
 
@@ -175,16 +176,20 @@ def print_theta(name, cfg, cal):
               f"{pm(m['damping_ratio_rel_sigma'])}, gain {m['sensor_gain']:+.3g}" + ("" if g is None else f" +-{g:.2g}"))
     print(f"  noise floor {rep['noise_density']:.3g} m/s^2/sqrt(Hz){pm(rep['noise_density_rel_sigma'])}; "
           f"roughness {rep['roughness_rms_m'] * 1e9:.3g} nm rms{pm(rep['roughness_rms_rel_sigma'])}")
+    if rep["unbalance_kg_m"] is not None:
+        omega = 2 * math.pi * float(np.mean([r["rpm"] for r in cal.records])) / 60.0
+        print(f"  rotating load: unbalance {rep['unbalance_kg_m'] * 1e6:.4g} g mm{pm(rep['unbalance_rel_sigma'])}, "
+              f"{rep['unbalance_kg_m'] * omega**2:.3g} N at {omega * 30 / math.pi:.0f} rpm")
     return rep
 
 
-def part_a(quick: bool) -> dict:
+def part_a(quick: bool, workers: int | None = None, fe_config: Path = FE_CONFIG) -> dict:
     from bearingsim.calibration.config import read_config
     from bearingsim.calibration.fit import calibrate
 
-    cfg = read_config(FE_CONFIG)
+    cfg = read_config(fe_config)
     t0 = time.perf_counter()
-    cal = calibrate(cfg)
+    cal = calibrate(cfg, workers=workers)
     rep = print_theta("(a) fan-end rig, calibrated on " + ", ".join(r.label for r in cfg.records), cfg, cal)
     print(f"  calibration {time.perf_counter() - t0:.0f} s")
     print_table(cal.records, "  in sample (the calibration's own records; for reference, not held out):")
@@ -210,11 +215,11 @@ def part_a(quick: bool) -> dict:
     print_table(healthy, "(a') fan-end rig, healthy 6203 against the FE channel of the drive-end fault records "
                          "(not clean: the DE fault's vibration reaches it)", envelope=False)
     print(f"  median rms diff {med([r['rms_db'] for r in healthy]):+.1f} dB")
-    return {"config": str(FE_CONFIG), "fit": rep, "in_sample": cal.records, "held_out": out, "summary": s,
+    return {"config": str(fe_config), "fit": rep, "in_sample": cal.records, "held_out": out, "summary": s,
             "healthy_fe_channel_of_de_faults": healthy, "theta": cal.theta, "cfg": cfg}
 
 
-def part_b(quick: bool) -> dict:
+def part_b(quick: bool, workers: int | None = None) -> dict:
     from bearingsim.calibration.config import read_config
     from bearingsim.calibration.fit import calibrate
 
@@ -224,7 +229,7 @@ def part_b(quick: bool) -> dict:
     for out_spec in [r for r in cfg.records if r.fault != "none"]:
         sub = dataclasses.replace(cfg, records=tuple(r for r in cfg.records if r is not out_spec))
         t0 = time.perf_counter()
-        cal = calibrate(sub)
+        cal = calibrate(sub, workers=workers)
         rep = print_theta(f"(b) drive-end rig without {out_spec.label}", sub, cal)
         print(f"  calibration {time.perf_counter() - t0:.0f} s")
         fits.append({"left_out": out_spec.label, "fit": rep})
@@ -233,7 +238,7 @@ def part_b(quick: bool) -> dict:
     s_loo = summary(loo)
     print_summary(s_loo)
     t0 = time.perf_counter()
-    cal = calibrate(cfg)
+    cal = calibrate(cfg, workers=workers)
     rep = print_theta("(b) drive-end rig, calibrated on all four", cfg, cal)
     print(f"  calibration {time.perf_counter() - t0:.0f} s")
     print_table(cal.records, "  in sample (for reference):")
@@ -307,8 +312,8 @@ def _captured(fn, *args):
     return buf.getvalue(), res
 
 
-def fan_end(quick: bool):
-    a = part_a(quick)
+def fan_end(quick: bool, workers: int | None = None, fe_config: Path = FE_CONFIG):
+    a = part_a(quick, workers, fe_config)
     c = part_c(a)
     return a, c
 
@@ -317,6 +322,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="every 4th held-out record only")
     ap.add_argument("--json", metavar="FILE", help="write the results as JSON")
+    ap.add_argument("--fe-config", type=Path, default=FE_CONFIG,
+                    help="the fan-end calibration (default examples/cwru-fe-calibration.toml; "
+                         "examples/cwru-fe-calibration-load.toml adds the fitted rotating load)")
     ap.add_argument("--jobs", type=int, default=2, help="processes: 2 runs the fan-end and drive-end parts side by side")
     args = ap.parse_args(argv)
     needed = [DATA / "cwru-fe" / "GRADES.csv", DATA / "cwru" / "97.mat"]
@@ -329,12 +337,13 @@ def main(argv=None) -> int:
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(2) as ex:
-            fa = ex.submit(_captured, fan_end, args.quick)
-            fb = ex.submit(_captured, part_b, args.quick)
+            # one process per calibration inside each part: the two parts already fill 2 cores
+            fa = ex.submit(_captured, fan_end, args.quick, 1, args.fe_config)
+            fb = ex.submit(_captured, part_b, args.quick, 1)
             (ta, (a, c)), (tb, b) = fa.result(), fb.result()
         print(ta + tb, end="")
     else:
-        a, c = fan_end(args.quick)
+        a, c = fan_end(args.quick, None, args.fe_config)
         b = part_b(args.quick)
     print(f"\ntargets (issue 13): rms +-{RMS_TARGET_DB:g} dB and envelope harmonics 1-3 +-{ENV_TARGET_DB:g} dB as "
           f"medians over held-out records; healthy rms +-3 dB")

@@ -47,6 +47,8 @@ def test_bad_inputs_exit_2_naming_the_field(cli, tmp_path):
     assert r.code == 2 and "record healthy.file" in r.err and len(r.err.strip().splitlines()) == 1
     r = cli("calibrate", cfg, "--out", tmp_path / "rig.txt")
     assert r.code == 2 and "out" in r.err
+    r = cli("calibrate", cfg, "--out", tmp_path / "rig.toml", "--workers", "0")
+    assert r.code == 2 and "workers" in r.err and len(r.err.strip().splitlines()) == 1
     rig = tmp_path / "hand.toml"
     rig.write_text('[rig]\n[rig.options]\nbearing = "skf-6205-2rs-jem"\n'
                    '[[rig.modes]]\nfrequency = 3000.0\ndamping_ratio = 0.03\nmass = 10.0\n')

@@ -21,9 +21,9 @@ RIG = {"bearing": "skf-6205-2rs-jem", "supported-mass": "3 kg", "balls": "quasi-
 TRUE = Theta((2700.0, 3500.0), (0.04, 0.03), (6.0, -9.0), 6e-4, 4e-9, (10.0, 10.0))
 
 
-def _config(tmp_path, records, modes=2, iterations=4):
+def _config(tmp_path, records, modes=2, iterations=4, extra=()):
     lines = ['[calibrate]', 'name = "synthetic"', 'fs = "12 kHz"', 'band = ["1 kHz", "5 kHz"]', f'modes = {modes}',
-             'duration = "0.5 s"', 'discard = "0.1 s"', f'iterations = {iterations}', '[calibrate.rig]']
+             'duration = "0.5 s"', 'discard = "0.1 s"', f'iterations = {iterations}', *extra, '[calibrate.rig]']
     lines += [f'{k} = {v!r}'.replace("'", '"') for k, v in RIG.items()]
     for name, run in records:
         lines += ['[[calibrate.record]]', f'file = "{name}.npz"', 'channel = "x"', 'units = "m/s^2"']
@@ -85,6 +85,33 @@ def test_the_noise_floor_does_not_depend_on_the_fault_label(synthetic):
     assert np.mean(p[band]) == pytest.approx(TRUE.noise**2, rel=4 * math.sqrt(2 / dof / band.sum()) + 0.02)
 
 
+def test_a_rotating_load_is_recovered_from_a_pit_outside_the_load_zone(tmp_path):
+    # The true rig turns a rotating load of 2.3 x the static one (between two grid points, so the
+    # refinement is tested): a pit at 3 o'clock, outside gravity's load zone, is loud only with it.
+    from bearingsim.calibration.fit import static_load
+
+    records = RECORDS + [("outer3", {"fault": "outer", "defect-width": "0.021 in", "defect-depth": "0.011 in",
+                                     "defect-angle": "0 deg", "rpm": "1797 rpm"})]
+    cfg = read_config(_config(tmp_path, records, iterations=4, extra=['fit-unbalance = true']))
+    assert cfg.fit_unbalance
+    omega = 2 * math.pi * 1797 / 60
+    true = TRUE.with_unbalance(2.3 * static_load(record_values(cfg, cfg.records[0], 1797 / 60)) / omega**2)
+    for spec in cfg.records:
+        x = simulate_record(record_values(cfg, spec, 1797 / 60), true, noise=True, seed=7)
+        np.savez(tmp_path / f"{spec.label}.npz", x=x, fs=12e3, shaft_hz=1797 / 60, units="m/s^2")
+    quiet = simulate_record(record_values(cfg, cfg.records[2], 1797 / 60), TRUE)
+    loud = np.load(tmp_path / "outer3.npz")["x"]
+    assert np.std(loud) > 1.1 * np.std(quiet)  # the load is what makes the 3 o'clock pit heard
+    cal = calibrate(cfg)
+    # measured: +17 % after the first pass's grid search, then +14, +11, +9 % (the fixed point
+    # creeps down with the roughness, which the faulty records' linearised spectra hold fixed);
+    # 20 % is that pass count's error with room for another machine's rounding
+    assert cal.theta.unbalance == pytest.approx(true.unbalance, rel=0.2)
+    assert cal.sigma_ln["unbalance"] is not None and math.isfinite(cal.sigma_ln["unbalance"])
+    for rec in cal.records:
+        assert abs(rec["rms_db"]) < 1.0, rec
+
+
 def test_accelerance_is_the_modal_sum_of_ewins():
     f = np.linspace(100, 6000, 300)
     modes = [(2700.0, 0.04, 10.0, 6.0), (3500.0, 0.03, 10.0, -9.0)]
@@ -115,6 +142,8 @@ def test_rig_file_round_trips(tmp_path):
     (('fault = "outer"', 'fault = "cage"'), "calibrate.record[1].fault"),
     (('iterations = 4', 'iterations = 4\nspeed = 3'), "calibrate.speed"),
     (('[calibrate.rig]', '[calibrate.rig]\nrpm = "1797 rpm"'), "calibrate.rig.rpm"),
+    (('iterations = 4', 'iterations = 4\nfit-unbalance = "yes"'), "calibrate.fit-unbalance"),
+    (('[calibrate.rig]', 'fit-unbalance = true\n[calibrate.rig]\nunbalance = "2 N"'), "calibrate.rig.unbalance"),
 ])
 def test_config_errors_name_the_field(tmp_path, edit, field):
     p = _config(tmp_path, RECORDS)

@@ -11,6 +11,8 @@ simulate options, the records of that rig with their known conditions, and the f
     duration = "0.6 s"            # simulated per record, of which
     discard = "0.1 s"             # the start is dropped
     iterations = 4                # fixed-point passes (fit.py)
+    fit-unbalance = false         # also fit a rotating radial load (m e), fit.py; needs a record
+                                  # whose fault lies outside the static load zone
 
     [calibrate.rig]               # known rig options (simulate's names), kept in the rig file
     bearing = "skf-6205-2rs-jem"
@@ -78,11 +80,12 @@ class CalibrationConfig:
     iterations: int
     rig_options: dict
     records: tuple[RecordSpec, ...]
+    fit_unbalance: bool = False
 
     def to_dict(self) -> dict:
         return {"name": self.name, "config": str(self.path), "fs": self.fs, "band": list(self.band),
                 "modes": self.n_modes, "seat_mass": self.seat_mass, "duration": self.duration, "discard": self.discard,
-                "iterations": self.iterations, "rig": dict(self.rig_options),
+                "iterations": self.iterations, "fit_unbalance": self.fit_unbalance, "rig": dict(self.rig_options),
                 "records": [{"label": r.label, "file": str(r.file), "channel": r.channel, "fs": r.fs,
                              **{k: v for k, v in r.run.items()}} for r in self.records]}
 
@@ -108,7 +111,8 @@ def read_config(path) -> CalibrationConfig:
     c = _table(data, "calibrate", "")
     if not c:
         raise InputError("config", str(path), "a file with a [calibrate] table")
-    allowed = {"name", "fs", "band", "modes", "seat-mass", "duration", "discard", "iterations", "rig", "record"}
+    allowed = {"name", "fs", "band", "modes", "seat-mass", "duration", "discard", "iterations", "fit-unbalance", "rig",
+               "record"}
     for key in c:
         if key not in allowed:
             raise InputError(f"calibrate.{key}", c[key], "one of " + ", ".join(sorted(allowed)))
@@ -134,12 +138,18 @@ def read_config(path) -> CalibrationConfig:
                         high=duration, strict=False)
     if discard >= duration:
         raise InputError("calibrate.discard", c.get("discard"), f"a time below the duration ({duration:g} s)")
+    fit_unbalance = c.get("fit-unbalance", False)
+    if not isinstance(fit_unbalance, bool):
+        raise InputError("calibrate.fit-unbalance", fit_unbalance, "true or false")
     rig = _table(c, "rig", "calibrate.")
     for key, value in rig.items():
         name = canonical(key)
         if name is None or name in RUN_ONLY:
             raise InputError(f"calibrate.rig.{key}", value, "a rig option of bearingsim simulate (not "
                              + ", ".join(n.replace("_", "-") for n in RUN_ONLY) + ")")
+        if fit_unbalance and name in ("unbalance_force", "unbalance_mass_eccentricity"):
+            raise InputError(f"calibrate.rig.{key}", value, "no unbalance in the rig when fit-unbalance = true "
+                                                             "(the fit sets it)")
     records = c.get("record", [])
     if not isinstance(records, list) or not records:
         raise InputError("calibrate.record", records, "one or more [[calibrate.record]] tables")
@@ -169,4 +179,4 @@ def read_config(path) -> CalibrationConfig:
             raise InputError(f"{where}.units", units, "a unit such as g or m/s^2")
         specs.append(RecordSpec(str(r.get("label", f.stem)), f, str(r.get("channel", "DE")), rfs, units, run))
     return CalibrationConfig(str(c.get("name", p.stem)), p, fs, (lo, hi), n_modes, seat_mass, duration, discard, iterations,
-                             dict(rig), tuple(specs))
+                             dict(rig), tuple(specs), fit_unbalance)

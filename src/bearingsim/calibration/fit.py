@@ -14,6 +14,15 @@ bearing, loads, contact damping rule, the records' conditions (speed, fault type
 position). The sensor's sensitivity is taken as calibrated (gain 1): it is degenerate with the
 g_k.
 
+With ``fit-unbalance = true`` the fit also finds a rotating radial load on the shaft, stated as an
+unbalance m e [kg m] (F_u = m e Omega^2, the study's Eqs. 29-30): what loads an outer-race position
+outside the static load zone once per revolution (unbalance, coupling and misalignment forces at
+1x: an effective load, not a balancing grade). Only records whose fault lies outside the static
+load zone (an outer-race pit at 3 or 12 o'clock under gravity) identify it; without one, leave it
+out. It changes the ball forces, which the linearisation holds fixed, so after each pass's fit it
+is found by a profile search: every trial load simulated in full and the other parameters refitted
+to it (:func:`_fit_unbalance`).
+
 The objective is the log power spectral density of each record in the fitted band,
 10 log10 PSD_sim(f) - 10 log10 PSD_meas(f) [dB] at every Welch bin, both smoothed over
 :data:`SMOOTH_BINS` bins (the simulation is short: its Welch estimate has few averages), with a
@@ -47,8 +56,11 @@ data allow around this optimum, not a bound on the model's error.
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import itertools
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -144,6 +156,7 @@ class Theta:
     noise: float
     roughness: float
     masses: tuple
+    unbalance: float = 0.0  # rotating load m e [kg m] (fit_unbalance); not in the vector
 
     def vector(self) -> np.ndarray:
         """[ln f_k, ln zeta_k, g_k, ln n, ln r]: logarithms of the positive parameters; the
@@ -155,7 +168,10 @@ class Theta:
         v = np.asarray(v, dtype=float)
         k = len(self.frequencies)
         return Theta(tuple(np.exp(v[:k])), tuple(np.exp(v[k:2 * k])), tuple(v[2 * k:3 * k]), float(np.exp(v[3 * k])),
-                     float(np.exp(v[3 * k + 1])), self.masses)
+                     float(np.exp(v[3 * k + 1])), self.masses, self.unbalance)
+
+    def with_unbalance(self, me: float) -> "Theta":
+        return dataclasses.replace(self, unbalance=float(me))
 
     @property
     def modes(self) -> list[tuple]:
@@ -199,6 +215,8 @@ def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seat: bo
 
     v = dict(values)
     v["roughness_rms"] = theta.roughness
+    if theta.unbalance > 0.0:
+        v["unbalance_mass_eccentricity"] = theta.unbalance
     v["housing"] = False
     run = build_run(v)
     opts = dict(run.options)
@@ -283,29 +301,53 @@ class Calibration:
     band: tuple
 
 
+class _Linearised:
+    """The linearised spectra around theta0 (module docstring, step 2), whose simulations are
+    ``sims`` (seat-acceleration PSDs): the model PSD of every record in the band at a trial
+    theta, and its residuals against the measured ones [dB]."""
+
+    def __init__(self, cfg, records, sims, theta0: Theta):
+        f = records[0].psd[0]
+        lo, hi = cfg.band
+        sel = (f >= lo) & (f <= hi)
+        self.theta0 = theta0
+        self.f = f[sel]
+        self.h0 = np.abs(accelerance(self.f, theta0.seat_modes)) ** 2  # what the simulations recorded: the seat
+        self.meas_db = [10 * np.log10(r.psd[1][sel]) for r in records]
+        self.healthy = [r.spec.fault == "none" for r in records]
+        self.sims = [s[sel] for s in sims]
+
+    def model(self, th: Theta) -> list:
+        ratio = np.abs(accelerance(self.f, th.modes)) ** 2 / self.h0
+        rough = (th.roughness / self.theta0.roughness) ** 2
+        return [ratio * s * (rough if hl else 1.0) + th.noise**2 for s, hl in zip(self.sims, self.healthy)]
+
+    def residuals(self, th: Theta) -> np.ndarray:
+        return np.concatenate([10 * np.log10(p) - m for p, m in zip(self.model(th), self.meas_db)])
+
+
+@dataclass
+class _PassFit:
+    """One linearised fit's result: theta, the 1-sigma of its parameters' logarithms (gains:
+    absolute), the residuals' rms [dB], the soft-L1 cost least_squares minimised, the residuals."""
+
+    theta: Theta
+    sigma: dict
+    objective_db: float
+    cost: float
+    residuals: np.ndarray
+
+
 def _fit_pass(cfg, records, sims, theta0: Theta, signs: bool = False):
     """One linearised fit (module docstring, step 2) around theta0, whose simulations are
     ``sims`` (seat-acceleration PSDs)."""
     import scipy.optimize
 
-    f = records[0].psd[0]
-    lo, hi = cfg.band
-    sel = (f >= lo) & (f <= hi)
-    fb = f[sel]
     k = cfg.n_modes
-    h0 = np.abs(accelerance(fb, theta0.seat_modes)) ** 2  # what the simulations recorded: the seat
-    meas_db = [10 * np.log10(r.psd[1][sel]) for r in records]
-    healthy = [r.spec.fault == "none" for r in records]
-    s_sel = [s[sel] for s in sims]
-
-    def model(v):
-        th = theta0.with_vector(v)
-        ratio = np.abs(accelerance(fb, th.modes)) ** 2 / h0
-        rough = (th.roughness / theta0.roughness) ** 2
-        return [ratio * s * (rough if hl else 1.0) + th.noise**2 for s, hl in zip(s_sel, healthy)]
+    lin = _Linearised(cfg, records, sims, theta0)
 
     def residuals(v):
-        return np.concatenate([10 * np.log10(p) - m for p, m in zip(model(v), meas_db)])
+        return lin.residuals(theta0.with_vector(v))
 
     low, high = _bounds(cfg, k, noise_ceiling(records, cfg.band))
 
@@ -336,11 +378,78 @@ def _fit_pass(cfg, records, sims, theta0: Theta, signs: bool = False):
         sig = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     except np.linalg.LinAlgError:
         sig = np.full(p, np.nan)
-    return th, dict(zip(th.names(), sig.tolist())), float(np.sqrt(np.mean(sol.fun**2))), model(sol.x), fb
+    return _PassFit(th, dict(zip(th.names(), sig.tolist())), float(np.sqrt(np.mean(sol.fun**2))), float(sol.cost),
+                    sol.fun)
 
 
-def calibrate(cfg: CalibrationConfig, *, progress: bool = False) -> Calibration:
-    """Fit the rig (module docstring). ``progress``: a bar over the simulations."""
+#: Rotating loads the first search tries, as multiples of the static load the bearing carries
+#: [-]: once the rotating load exceeds the static one the load zone turns all the way round
+#: (every outer-race position is loaded once per revolution), so the grid is dense around 1.
+UNBALANCE_GRID = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)
+#: Resolution of the search in that ratio [-].
+UNBALANCE_XTOL = 0.02
+
+
+def static_load(values: dict) -> float:
+    """The static radial load the bearing carries [N]: the supported mass's weight (the config's,
+    else the catalog's) plus a downward external radial load."""
+    from bearingsim.dynamics.simulate import _resolve_bearing
+
+    _, catalog_mass, _ = _resolve_bearing(values["bearing"])
+    mass = values.get("supported_mass")
+    mass = catalog_mass if mass is None else mass
+    load = float(values.get("radial_load") or 0.0) * -math.sin(float(values.get("radial_load_angle", -math.pi / 2)))
+    return mass * 9.80665 + load
+
+
+def _fit_unbalance(cfg, records, fitted: _PassFit, first: bool, simulate_all) -> _PassFit:
+    """The rotating load m e and, with it, the other parameters (fit_unbalance): a profile
+    search. Each trial load is simulated in full around the pass's theta (the load changes the
+    ball forces, which the linearisation holds fixed) and theta is refitted to it (step 2), so
+    that a load is judged with the modes and gains that suit it best, not with those of the
+    load before (they compensate a level change, and a search at fixed theta stalls there). The
+    first search tries :data:`UNBALANCE_GRID` then refines between the best point's neighbours
+    (bounded Brent on the refitted soft-L1 cost); later ones refine within -20/+25 % of the
+    current value. The relative 1-sigma of m e comes from the curvature of the refitted sum of
+    squares over a +-5 % step in ln(m e), with s^2 estimated as for the other parameters."""
+    import scipy.optimize
+
+    theta = fitted.theta
+    omega2 = float(np.mean([(2 * math.pi * r.shaft_hz) ** 2 for r in records]))
+    scale = static_load(records[0].values) / omega2  # m e of a rotating load equal to the static one [kg m]
+    cache: dict = {}
+
+    def at(rho) -> _PassFit:
+        key = round(float(rho), 9)
+        if key not in cache:
+            base = theta.with_unbalance(key * scale)
+            cache[key] = _fit_pass(cfg, records, simulate_all(base), base)
+        return cache[key]
+
+    rho0 = theta.unbalance / scale
+    grid = UNBALANCE_GRID if first or rho0 <= 0.0 else (0.8 * rho0, rho0, 1.25 * rho0)
+    costs = [at(g).cost for g in grid]
+    i = int(np.argmin(costs))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    if hi > lo:
+        scipy.optimize.minimize_scalar(lambda r: at(r).cost, bounds=(lo, hi), method="bounded",
+                                       options={"xatol": UNBALANCE_XTOL, "maxiter": 8 if first else 5})
+    best = min(cache, key=lambda r: (cache[r].cost, r))  # every trial counts; ties to the lower load
+    out = cache[best]
+    sigma = None
+    if best > 0.0:
+        h = math.log(1.05)
+        ss = [float(np.sum(at(best * math.exp(d)).residuals ** 2)) for d in (-h, 0.0, h)]
+        curvature = (ss[0] - 2 * ss[1] + ss[2]) / h**2
+        s2 = ss[1] / max(out.residuals.size - len(theta.vector()) - 1, 1) * SMOOTH_BINS
+        sigma = math.sqrt(2 * s2 / curvature) if curvature > 0 else None
+    return dataclasses.replace(out, sigma={**out.sigma, "unbalance": sigma})
+
+
+def calibrate(cfg: CalibrationConfig, *, progress: bool = False, workers: int | None = None) -> Calibration:
+    """Fit the rig (module docstring). ``progress``: a bar over the simulations; ``workers``:
+    processes for each pass's simulations (default one per record up to the cores; 1: this
+    process). The result does not depend on it: each record's run is seeded on its own."""
     from tqdm import tqdm
 
     records = []
@@ -351,37 +460,81 @@ def calibrate(cfg: CalibrationConfig, *, progress: bool = False) -> Calibration:
         m.psd = psd(x, cfg.fs)
         records.append(m)
     theta = initial_theta(cfg, records)
-    passes = []
-    bar = tqdm(total=cfg.iterations * len(records) + len(records), desc="calibrate", unit="run", disable=not progress)
-    sigma: dict = {}
-    for it in range(cfg.iterations):
-        sims = []
-        for r in records:
-            sims.append(psd(simulate_record(r.values, theta, seat=True), cfg.fs)[1])
-            bar.update()
-        new, sigma, obj, _, _ = _fit_pass(cfg, records, sims, theta, signs=it == 0)
-        moved = float(np.max(np.abs(new.vector() - theta.vector())))
-        passes.append({"pass": it + 1, "objective_db": obj, "moved": moved, "theta": _theta_dict(new)})
-        theta = new
-        if moved < CONVERGED:
-            break
-    # the fitted rig simulated in full (noise included) for the residuals it really gives
+    sets = cfg.iterations + 1  # one set of runs per pass and the final one
+    if cfg.fit_unbalance:  # at most: the grid, 8 refinements and the sigma steps, then 3 + 5 + 2 per pass
+        sets += len(UNBALANCE_GRID) + 10 + 10 * (cfg.iterations - 1)
+    bar = tqdm(total=sets * len(records), desc="calibrate", unit="run", disable=not progress)
+    n_workers = min(len(records), os.cpu_count() or 1) if workers is None else max(1, min(workers, len(records)))
+    with contextlib.ExitStack() as stack:
+        pool = None
+        if n_workers > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            from bearingsim.studies.sweep.runner import _mp_context  # fork server preloaded with the simulator
+
+            pool = stack.enter_context(ProcessPoolExecutor(n_workers, mp_context=_mp_context()))
+
+        def simulate_all(th):
+            """Every record's seat PSD at th, in record order (in the pool's processes if any)."""
+            args = [(r.values, th, cfg.fs) for r in records]
+            out = []
+            for spectrum in (pool.map(_seat_psd, args) if pool else map(_seat_psd, args)):
+                out.append(spectrum)
+                bar.update()
+            return out
+
+        theta, sigma, passes = _passes(cfg, records, theta, simulate_all)
+        # the fitted rig simulated in full (noise included) for the residuals it really gives
+        args = [(r.values, theta) for r in records]
+        finals = list(pool.map(_sensor_run, args) if pool else map(_sensor_run, args))
     out = []
     spectra = []
     f = records[0].psd[0]
-    for r in records:
-        sim = simulate_record(r.values, theta, noise=True)
+    for r, sim in zip(records, finals):
         bar.update()
         fs_, ps = psd(sim, cfg.fs)
         spectra.append((r.psd[1], ps))
         out.append(compare_record(r.spec, r.samples, sim, cfg, r.values, r.shaft_hz, f, r.psd[1], ps))
+    bar.total = bar.n  # the passes may have converged early
     bar.close()
     return Calibration(theta, sigma, passes, out, f, spectra, cfg.band)
 
 
+def _seat_psd(args) -> np.ndarray:
+    values, theta, fs = args
+    return psd(simulate_record(values, theta, seat=True), fs)[1]
+
+
+def _sensor_run(args) -> np.ndarray:
+    values, theta = args
+    return simulate_record(values, theta, noise=True)
+
+
+def _passes(cfg, records, theta, simulate_all):
+    """The fixed-point passes (module docstring): (theta, its sigma, per-pass summaries)."""
+    passes: list = []
+    sigma: dict = {}
+    for it in range(cfg.iterations):
+        fitted = _fit_pass(cfg, records, simulate_all(theta), theta, signs=it == 0)
+        if cfg.fit_unbalance:
+            fitted = _fit_unbalance(cfg, records, fitted, it == 0, simulate_all)
+        new, sigma, obj = fitted.theta, fitted.sigma, fitted.objective_db
+        moved = float(np.max(np.abs(new.vector() - theta.vector())))
+        if cfg.fit_unbalance:
+            if theta.unbalance > 0.0 and new.unbalance > 0.0:
+                moved = max(moved, abs(math.log(new.unbalance / theta.unbalance)))
+            elif new.unbalance != theta.unbalance:
+                moved = math.inf
+        passes.append({"pass": it + 1, "objective_db": obj, "moved": moved, "theta": _theta_dict(new)})
+        theta = new
+        if moved < CONVERGED:
+            break
+    return theta, sigma, passes
+
+
 def _theta_dict(th: Theta) -> dict:
     return {"modes": [{"frequency": f, "damping_ratio": z, "mass": m, "sensor_gain": g} for f, z, m, g in th.modes],
-            "noise_density": th.noise, "roughness_rms": th.roughness}
+            "noise_density": th.noise, "roughness_rms": th.roughness, "unbalance_kg_m": th.unbalance}
 
 
 FAMILY = {"outer": "bpfo", "inner": "bpfi", "ball": "2xbsf", "none": "bpfo"}

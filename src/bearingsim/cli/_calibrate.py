@@ -19,6 +19,8 @@ def rig_of(cfg, cal):
     th = cal.theta
     options = {**cfg.rig_options, "noise-density": th.noise, "roughness-rms": f"{th.roughness!r} m",
                "sensor-fs": f"{cfg.fs!r} Hz"}
+    if cfg.fit_unbalance:
+        options["unbalance-mass-eccentricity"] = th.unbalance
     fit = {"config": cfg.path.name, "bearingsim_version": __version__, "band_hz": list(cfg.band),
            "seat_mass_kg": cfg.seat_mass, "passes": len(cal.passes),
            "objective_db": cal.passes[-1]["objective_db"] if cal.passes else None,
@@ -44,6 +46,8 @@ def report(cfg, cal) -> dict:
     return {"name": cfg.name, "config": str(cfg.path), "version": __version__, "band_hz": list(cfg.band),
             "modes": modes, "noise_density": th.noise, "noise_density_rel_sigma": rel("noise_density"),
             "roughness_rms_m": th.roughness, "roughness_rms_rel_sigma": rel("roughness_rms"),
+            "unbalance_kg_m": th.unbalance if cfg.fit_unbalance else None,
+            "unbalance_rel_sigma": rel("unbalance") if cfg.fit_unbalance else None,
             "passes": cal.passes, "records": cal.records}
 
 
@@ -77,8 +81,11 @@ def calibrate_cmd(
     plot: str = typer.Option(None, "--plot", help="PNG of measured against fitted spectra."),
     json_out: bool = typer.Option(False, "--json", help="Machine-readable report."),
     no_progress: bool = typer.Option(False, "--no-progress", help="No progress bar."),
+    workers: int = typer.Option(None, "--workers", "-w",
+                                help="Processes for the simulations (default: one per record up to the cores)."),
 ) -> None:
-    """Fit a rig's structural modes, noise floor and roughness to its records; write a rig file."""
+    """Fit a rig's structural modes, noise floor and roughness (and a rotating load) to its
+    records; write a rig file."""
     from pathlib import Path
 
     from bearingsim._files import check_output
@@ -88,6 +95,8 @@ def calibrate_cmd(
     from bearingsim.errors import InputError
 
     cfg = read_config(config)
+    if workers is not None and workers < 1:
+        raise InputError("workers", workers, "a number of processes >= 1")
     if Path(out).suffix.lower() != ".toml":
         raise InputError("out", out, "a rig file name ending in .toml")
     check_output(out, "out", inputs=[config] + [str(r.file) for r in cfg.records])
@@ -95,7 +104,7 @@ def calibrate_cmd(
         if Path(plot).suffix.lower() != ".png":
             raise InputError("plot", plot, "a file name ending in .png")
         check_output(plot, "plot", inputs=[config, out], suffix=".png")
-    cal = calibrate(cfg, progress=not no_progress and not json_out)
+    cal = calibrate(cfg, progress=not no_progress and not json_out, workers=workers)
     write_rig(rig_of(cfg, cal), out)
     if plot is not None:
         plot_fit(cal, plot)
@@ -117,6 +126,9 @@ def calibrate_cmd(
                    f"sensor gain {m['sensor_gain']:+.3g}" + ("" if g is None else f" +-{g:.2g}"))
     typer.echo(f"  noise floor {rep['noise_density']:.3g} m/s^2/sqrt(Hz){pm(rep['noise_density_rel_sigma'])}; "
                f"roughness {rep['roughness_rms_m'] * 1e9:.3g} nm rms{pm(rep['roughness_rms_rel_sigma'])}")
+    if cfg.fit_unbalance:
+        typer.echo(f"  rotating load: unbalance {rep['unbalance_kg_m'] * 1e6:.4g} g mm"
+                   f"{pm(rep['unbalance_rel_sigma'])}")
     typer.echo("  record                         rms meas  rms sim   diff   envelope 1-3 diff [dB]   spectrum [dB rms]")
     for r in cal.records:
         env = " ".join(f"{v:+6.1f}" for v in r["envelope_db"])
