@@ -173,7 +173,8 @@ def print_theta(name, cfg, cal):
     for i, m in enumerate(rep["modes"]):
         g = m["sensor_gain_sigma"]
         print(f"  mode {i + 1}: {m['frequency_hz']:7.1f} Hz{pm(m['frequency_rel_sigma'])}, zeta {m['damping_ratio']:.4f}"
-              f"{pm(m['damping_ratio_rel_sigma'])}, gain {m['sensor_gain']:+.3g}" + ("" if g is None else f" +-{g:.2g}"))
+              f"{pm(m['damping_ratio_rel_sigma'])}, gain {m['sensor_gain']:+.3g}" + ("" if g is None else f" +-{g:.2g}")
+              + ("" if m["cross_gain"] is None else f", cross gain {m['cross_gain']:+.3g}"))
     print(f"  noise floor {rep['noise_density']:.3g} m/s^2/sqrt(Hz){pm(rep['noise_density_rel_sigma'])}; "
           f"roughness {rep['roughness_rms_m'] * 1e9:.3g} nm rms{pm(rep['roughness_rms_rel_sigma'])}")
     if rep["unbalance_kg_m"] is not None:

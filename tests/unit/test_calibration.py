@@ -2,6 +2,7 @@
 roughness is recovered from records simulated with it; the noise floor is the same whatever the
 fault label; config and rig files give one-line errors; the accelerance is Ewins's sum."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -110,6 +111,31 @@ def test_a_rotating_load_is_recovered_from_a_pit_outside_the_load_zone(tmp_path)
     assert cal.sigma_ln["unbalance"] is not None and math.isfinite(cal.sigma_ln["unbalance"])
     for rec in cal.records:
         assert abs(rec["rms_db"]) < 1.0, rec
+
+
+def test_the_fit_model_with_cross_gains_is_the_simulated_sensor_spectrum(tmp_path):
+    # With one mode the sensor is (g A_y + h A_x) of the seat, constant ratios, so the fit's
+    # linearised PSD at theta0, (|G|^2 S_yy + |C|^2 S_xx + 2 Re(G C* S_yx)) / |H0|^2, is the Welch
+    # PSD of the simulated sensor channel itself (Welch is linear in the cross spectra): equal to
+    # rounding. A pit at 3 o'clock under a turning load gives both axes' forces.
+    from bearingsim.calibration.fit import Measured, _Linearised, psd, seat_spectra
+
+    run = {"fault": "outer", "defect-width": "0.021 in", "defect-depth": "0.011 in", "defect-angle": "0 deg",
+           "rpm": "1797 rpm"}
+    cfg = read_config(_config(tmp_path, [("outer3", run)], modes=1, extra=['cross-axis = true']))
+    assert cfg.cross_axis
+    th = Theta((3000.0,), (0.03,), (4.0,), 1e-12, 4e-9, (10.0,), 0.0, (-1.5,))
+    v = dict(record_values(cfg, cfg.records[0], 1797 / 60), unbalance_force=60.0)
+    sensor = simulate_record(v, th)
+    seat = simulate_record(v, th, seat=True)
+    rec = Measured(cfg.records[0], sensor, 1797 / 60, v, psd(sensor, 12e3))
+    spectra = seat_spectra(seat, 12e3)
+    model = _Linearised(cfg, [rec], [spectra], th).model(th)[0]
+    sel = (rec.psd[0] >= 1e3) & (rec.psd[0] <= 5e3)
+    np.testing.assert_allclose(model, rec.psd[1][sel] + th.noise**2, rtol=1e-9)
+    # and the cross terms matter: without them the model misses the sensor's spectrum
+    plain = _Linearised(cfg, [rec], [spectra], dataclasses.replace(th, cross=())).model(dataclasses.replace(th, cross=()))[0]
+    assert np.median(np.abs(10 * np.log10(plain / model))) > 1.0
 
 
 def test_accelerance_is_the_modal_sum_of_ewins():

@@ -81,13 +81,36 @@ def test_sensor_reads_the_modes_weighted_by_their_gains():
     assert 0.05 < np.std(b.sensor_acceleration[:, 1]) / np.std(seat.housing_acceleration[:, 1]) < 20
 
 
+def test_a_cross_gain_reads_the_seat_across_the_sensor_axis():
+    # one mode: the sensor's y channel is g a_y + h a_x of the seat, its x channel g a_x + h a_y,
+    # and the dynamics are the same bits as without a cross gain; a pit at 3 o'clock pushes the
+    # outer race along x, so its impacts reach a y sensor only through h
+    pit3 = OuterRaceSpall(0.0, 0.53e-3, 0.28e-3, edge="curved")
+    op = Operating.from_rpm(1797, supported_mass=3.0, unbalance_force=60.0)  # a load zone that turns
+
+    def run(g, h):
+        st = Structure((StructuralMode.from_frequency(2800.0, 0.5, 0.03, g, h),))
+        system, _ = build(B, op, pit3, housing=st)
+        return solve_system(system, Solver(), Output(duration=0.04, fs=60e3, discard=0.02, oversample=1))
+
+    plain, crossed = run(2.0, 0.0), run(2.0, -0.5)
+    np.testing.assert_array_equal(plain.housing_acceleration, crossed.housing_acceleration)
+    a = crossed.housing_acceleration
+    np.testing.assert_allclose(crossed.sensor_acceleration[:, 1], 2.0 * a[:, 1] - 0.5 * a[:, 0], rtol=0,
+                               atol=1e-12 * np.abs(a).max())
+    np.testing.assert_allclose(crossed.sensor_acceleration[:, 0], 2.0 * a[:, 0] - 0.5 * a[:, 1], rtol=0,
+                               atol=1e-12 * np.abs(a).max())
+    assert np.std(a[:, 0]) > 1.5 * np.std(a[:, 1])  # the 3 o'clock pit's force is mostly along x
+
+
 def test_structure_round_trips_and_refuses_bad_modes():
-    st = Structure.from_modes(FREQS, MASSES, ZETAS, [1.0, 0.5, -0.7])
+    st = Structure.from_modes(FREQS, MASSES, ZETAS, [1.0, 0.5, -0.7], [0.0, 0.2, -0.3])
     back = structure_from_dict(st.to_dict())
     for a, b in zip(st.modes, back.modes):
         assert a.natural_frequency == pytest.approx(b.natural_frequency, rel=1e-12)
         assert a.damping_ratio == pytest.approx(b.damping_ratio, rel=1e-12)
-        assert (a.mass, a.sensor_gain) == (b.mass, b.sensor_gain)
+        assert (a.mass, a.sensor_gain, a.cross_gain) == (b.mass, b.sensor_gain, b.cross_gain)
+    assert "cross_gain" not in st.modes[0].to_dict()  # a rig file without cross gains reads as before
     assert isinstance(structure_from_dict(Housing().to_dict()), Housing)
     with pytest.raises(InputError, match="structure.modes"):
         Structure(())

@@ -13,6 +13,8 @@ simulate options, the records of that rig with their known conditions, and the f
     iterations = 4                # fixed-point passes (fit.py)
     fit-unbalance = false         # also fit a rotating radial load (m e), fit.py; needs a record
                                   # whose fault lies outside the static load zone
+    cross-axis = false            # also fit each mode's cross gain (the sensor reading the seat's
+                                  # motion across its axis), fit.py
 
     [calibrate.rig]               # known rig options (simulate's names), kept in the rig file
     bearing = "skf-6205-2rs-jem"
@@ -81,11 +83,13 @@ class CalibrationConfig:
     rig_options: dict
     records: tuple[RecordSpec, ...]
     fit_unbalance: bool = False
+    cross_axis: bool = False
 
     def to_dict(self) -> dict:
         return {"name": self.name, "config": str(self.path), "fs": self.fs, "band": list(self.band),
                 "modes": self.n_modes, "seat_mass": self.seat_mass, "duration": self.duration, "discard": self.discard,
-                "iterations": self.iterations, "fit_unbalance": self.fit_unbalance, "rig": dict(self.rig_options),
+                "iterations": self.iterations, "fit_unbalance": self.fit_unbalance,
+                "cross_axis": self.cross_axis, "rig": dict(self.rig_options),
                 "records": [{"label": r.label, "file": str(r.file), "channel": r.channel, "fs": r.fs,
                              **{k: v for k, v in r.run.items()}} for r in self.records]}
 
@@ -111,7 +115,7 @@ def read_config(path) -> CalibrationConfig:
     c = _table(data, "calibrate", "")
     if not c:
         raise InputError("config", str(path), "a file with a [calibrate] table")
-    allowed = {"name", "fs", "band", "modes", "seat-mass", "duration", "discard", "iterations", "fit-unbalance", "rig",
+    allowed = {"name", "fs", "band", "modes", "seat-mass", "duration", "discard", "iterations", "fit-unbalance", "cross-axis", "rig",
                "record"}
     for key in c:
         if key not in allowed:
@@ -141,6 +145,9 @@ def read_config(path) -> CalibrationConfig:
     fit_unbalance = c.get("fit-unbalance", False)
     if not isinstance(fit_unbalance, bool):
         raise InputError("calibrate.fit-unbalance", fit_unbalance, "true or false")
+    cross_axis = c.get("cross-axis", False)
+    if not isinstance(cross_axis, bool):
+        raise InputError("calibrate.cross-axis", cross_axis, "true or false")
     rig = _table(c, "rig", "calibrate.")
     for key, value in rig.items():
         name = canonical(key)
@@ -179,4 +186,4 @@ def read_config(path) -> CalibrationConfig:
             raise InputError(f"{where}.units", units, "a unit such as g or m/s^2")
         specs.append(RecordSpec(str(r.get("label", f.stem)), f, str(r.get("channel", "DE")), rfs, units, run))
     return CalibrationConfig(str(c.get("name", p.stem)), p, fs, (lo, hi), n_modes, seat_mass, duration, discard, iterations,
-                             dict(rig), tuple(specs), fit_unbalance)
+                             dict(rig), tuple(specs), fit_unbalance, cross_axis)

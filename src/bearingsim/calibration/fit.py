@@ -14,6 +14,12 @@ bearing, loads, contact damping rule, the records' conditions (speed, fault type
 position). The sensor's sensitivity is taken as calibrated (gain 1): it is degenerate with the
 g_k.
 
+With ``cross-axis = true`` each mode also has a cross gain h_k (the sensor's reading of the seat's
+motion across its axis: a housing that rocks, :mod:`bearingsim.dynamics.structure`), fitted
+with the g_k: a fault whose force on the outer race is across the sensor's axis (an outer-race
+pit at 3 o'clock under a sensor at 12) is seen only through it. The fit then needs the seat's x
+and y spectra and their cross spectrum (:func:`seat_spectra`).
+
 With ``fit-unbalance = true`` the fit also finds a rotating radial load on the shaft, stated as an
 unbalance m e [kg m] (F_u = m e Omega^2, the study's Eqs. 29-30): what loads an outer-race position
 outside the static load zone once per revolution (unbalance, coupling and misalignment forces at
@@ -77,8 +83,6 @@ SMOOTH_BINS = 5
 LOSS_SCALE_DB = 3.0
 #: A pass is the last when no fitted parameter moves by more than this (relative) [-].
 CONVERGED = 0.02
-#: The simulated output's channel: the accelerometer at 12 o'clock reads y.
-CHANNEL = 1
 
 BOUNDS = {"zeta": (0.003, 0.3), "gain": 1000.0, "noise": (1e-7, 1e-2), "roughness": (1e-11, 2e-6)}
 
@@ -134,6 +138,22 @@ def psd(x, fs: float) -> tuple[np.ndarray, np.ndarray]:
     return f, scipy.ndimage.uniform_filter1d(p, SMOOTH_BINS, mode="nearest")
 
 
+def seat_spectra(seat, fs: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The seat acceleration's spectra a fit pass needs, from its x, y columns: (S_yy, S_xx,
+    S_yx = E[A_y conj(A_x)]), each as :func:`psd` estimates and smooths it (the cross spectrum by
+    ``scipy.signal.csd`` with the same segments: the Welch estimate of a linear combination of
+    the two channels is then the same combination of these three, exactly)."""
+    import scipy.ndimage
+    import scipy.signal
+
+    ax, ay = np.asarray(seat[:, 0], dtype=float), np.asarray(seat[:, 1], dtype=float)
+    _, syy = psd(ay, fs)
+    _, sxx = psd(ax, fs)
+    _, sxy = scipy.signal.csd(ax, ay, fs, nperseg=NPERSEG, detrend="constant")  # E[conj(A_x) A_y]
+    smooth = scipy.ndimage.uniform_filter1d
+    return syy, sxx, smooth(sxy.real, SMOOTH_BINS, mode="nearest") + 1j * smooth(sxy.imag, SMOOTH_BINS, mode="nearest")
+
+
 def accelerance(f, modes) -> np.ndarray:
     """Seat-to-sensor accelerance sum_k g_k (-omega^2 / m_k) / (omega_k^2 - omega^2 +
     2 i zeta_k omega_k omega) of (f_k, zeta_k, m_k, g_k) tuples (Ewins 2000, Ch. 2;
@@ -157,18 +177,21 @@ class Theta:
     roughness: float
     masses: tuple
     unbalance: float = 0.0  # rotating load m e [kg m] (fit_unbalance); not in the vector
+    cross: tuple = ()  # cross gains h_k (cross-axis); () when not fitted
 
     def vector(self) -> np.ndarray:
-        """[ln f_k, ln zeta_k, g_k, ln n, ln r]: logarithms of the positive parameters; the
-        gains keep their sign (a mode may move the sensor against the seat)."""
-        return np.r_[np.log(self.frequencies), np.log(self.zetas), self.gains, math.log(self.noise),
+        """[ln f_k, ln zeta_k, g_k, (h_k,) ln n, ln r]: logarithms of the positive parameters;
+        the gains keep their sign (a mode may move the sensor against the seat)."""
+        return np.r_[np.log(self.frequencies), np.log(self.zetas), self.gains, self.cross, math.log(self.noise),
                      math.log(self.roughness)]
 
     def with_vector(self, v) -> "Theta":
         v = np.asarray(v, dtype=float)
         k = len(self.frequencies)
-        return Theta(tuple(np.exp(v[:k])), tuple(np.exp(v[k:2 * k])), tuple(v[2 * k:3 * k]), float(np.exp(v[3 * k])),
-                     float(np.exp(v[3 * k + 1])), self.masses, self.unbalance)
+        c = len(self.cross)
+        return Theta(tuple(np.exp(v[:k])), tuple(np.exp(v[k:2 * k])), tuple(v[2 * k:3 * k]),
+                     float(np.exp(v[3 * k + c])), float(np.exp(v[3 * k + c + 1])), self.masses, self.unbalance,
+                     tuple(v[3 * k:3 * k + c]))
 
     def with_unbalance(self, me: float) -> "Theta":
         return dataclasses.replace(self, unbalance=float(me))
@@ -179,6 +202,11 @@ class Theta:
         return list(zip(self.frequencies, self.zetas, self.masses, self.gains))
 
     @property
+    def cross_modes(self) -> list[tuple]:
+        """(f_k, zeta_k, m_k, h_k) per mode: the sensor's reading across its axis (empty: none)."""
+        return list(zip(self.frequencies, self.zetas, self.masses, self.cross))
+
+    @property
     def seat_modes(self) -> list[tuple]:
         """The same modes read at the seat (g = 1)."""
         return [(f, z, m, 1.0) for f, z, m, _ in self.modes]
@@ -186,12 +214,14 @@ class Theta:
     def structure(self):
         from bearingsim.dynamics.structure import Structure
 
-        return Structure.from_modes(list(self.frequencies), list(self.masses), list(self.zetas), list(self.gains))
+        return Structure.from_modes(list(self.frequencies), list(self.masses), list(self.zetas), list(self.gains),
+                                    list(self.cross) or None)
 
     def names(self) -> list[str]:
         k = len(self.frequencies)
         return ([f"mode{i + 1}.frequency" for i in range(k)] + [f"mode{i + 1}.damping_ratio" for i in range(k)]
-                + [f"mode{i + 1}.sensor_gain" for i in range(k)] + ["noise_density", "roughness_rms"])
+                + [f"mode{i + 1}.sensor_gain" for i in range(k)]
+                + [f"mode{i + 1}.cross_gain" for i in range(len(self.cross))] + ["noise_density", "roughness_rms"])
 
 
 def record_values(cfg: CalibrationConfig, spec: RecordSpec, shaft_hz: float) -> dict:
@@ -207,8 +237,9 @@ def record_values(cfg: CalibrationConfig, spec: RecordSpec, shaft_hz: float) -> 
 def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seat: bool = False, seed: int = 0,
                     progress: bool = False):
     """The rig's signal for one record's condition at theta [m/s^2] at the output rate: what the
-    sensor reads (sum_k g_k q_k'', y), plus the noise floor when ``noise``; or, with ``seat``,
-    the seat's own acceleration (what a fit pass divides by the seat accelerance)."""
+    sensor reads (sum_k g_k q_ky'' + h_k q_kx''), plus the noise floor when ``noise``; or, with
+    ``seat``, the seat's own acceleration, columns x and y (what a fit pass divides by the seat
+    accelerance)."""
     from bearingsim.dynamics.sensor import Sensor
     from bearingsim.dynamics.simulate import simulate
     from bearingsim.options import build_run
@@ -223,7 +254,7 @@ def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seat: bo
     opts["housing"] = theta.structure()
     opts["sensor"] = None if seat else Sensor(noise_density=theta.noise if noise else None, seed=seed)
     r = simulate(run.bearing, run.operating, run.defect, progress=progress, **opts)
-    return np.asarray(r.housing_acceleration[:, CHANNEL] if seat else r.sensor)
+    return np.asarray(r.housing_acceleration if seat else r.sensor)
 
 
 def initial_theta(cfg: CalibrationConfig, records: list[Measured]) -> Theta:
@@ -253,8 +284,11 @@ def initial_theta(cfg: CalibrationConfig, records: list[Measured]) -> Theta:
         zetas.append(0.03)
     order = np.argsort(freqs)
     noise = 0.3 * noise_ceiling(records, cfg.band)
+    # cross gains (cross-axis) start at half the gains: at h = 0 their gradient is only the x-y
+    # cross spectrum's, which vanishes when the two directions' forces are uncorrelated
+    cross = (0.5,) * cfg.n_modes if cfg.cross_axis else ()
     return Theta(tuple(np.asarray(freqs)[order]), tuple(np.asarray(zetas)[order]), (1.0,) * cfg.n_modes,
-                 float(np.clip(noise, *BOUNDS["noise"])), 20e-9, (cfg.seat_mass,) * cfg.n_modes)
+                 float(np.clip(noise, *BOUNDS["noise"])), 20e-9, (cfg.seat_mass,) * cfg.n_modes, 0.0, cross)
 
 
 def noise_ceiling(records: list[Measured], band) -> float:
@@ -278,12 +312,12 @@ def noise_ceiling(records: list[Measured], band) -> float:
     return math.sqrt(ceiling)
 
 
-def _bounds(cfg: CalibrationConfig, k: int, noise_max: float) -> tuple[np.ndarray, np.ndarray]:
+def _bounds(cfg: CalibrationConfig, k: int, noise_max: float, cross: int = 0) -> tuple[np.ndarray, np.ndarray]:
     lo, hi = cfg.band
     g = BOUNDS["gain"]
-    low = np.r_[np.log([0.8 * lo] * k), np.log([BOUNDS["zeta"][0]] * k), [-g] * k, math.log(BOUNDS["noise"][0]),
-                math.log(BOUNDS["roughness"][0])]
-    high = np.r_[np.log([1.1 * hi] * k), np.log([BOUNDS["zeta"][1]] * k), [g] * k, math.log(noise_max),
+    low = np.r_[np.log([0.8 * lo] * k), np.log([BOUNDS["zeta"][0]] * k), [-g] * (k + cross),
+                math.log(BOUNDS["noise"][0]), math.log(BOUNDS["roughness"][0])]
+    high = np.r_[np.log([1.1 * hi] * k), np.log([BOUNDS["zeta"][1]] * k), [g] * (k + cross), math.log(noise_max),
                  math.log(BOUNDS["roughness"][1])]
     return low, high
 
@@ -303,8 +337,10 @@ class Calibration:
 
 class _Linearised:
     """The linearised spectra around theta0 (module docstring, step 2), whose simulations are
-    ``sims`` (seat-acceleration PSDs): the model PSD of every record in the band at a trial
-    theta, and its residuals against the measured ones [dB]."""
+    ``sims`` (:func:`seat_spectra` of each record): the model PSD of every record in the band at
+    a trial theta, and its residuals against the measured ones [dB]. With cross gains the
+    sensor is G F_y + C F_x with G = sum_k g_k H_k, C = sum_k h_k H_k and the seat's
+    A = H_0 F, so its PSD is (|G|^2 S_yy + |C|^2 S_xx + 2 Re(G conj(C) S_yx)) / |H_0|^2."""
 
     def __init__(self, cfg, records, sims, theta0: Theta):
         f = records[0].psd[0]
@@ -315,12 +351,19 @@ class _Linearised:
         self.h0 = np.abs(accelerance(self.f, theta0.seat_modes)) ** 2  # what the simulations recorded: the seat
         self.meas_db = [10 * np.log10(r.psd[1][sel]) for r in records]
         self.healthy = [r.spec.fault == "none" for r in records]
-        self.sims = [s[sel] for s in sims]
+        self.sims = [tuple(part[sel] for part in s) for s in sims]
 
     def model(self, th: Theta) -> list:
-        ratio = np.abs(accelerance(self.f, th.modes)) ** 2 / self.h0
+        g = accelerance(self.f, th.modes)
         rough = (th.roughness / self.theta0.roughness) ** 2
-        return [ratio * s * (rough if hl else 1.0) + th.noise**2 for s, hl in zip(self.sims, self.healthy)]
+        out = []
+        for (syy, sxx, syx), hl in zip(self.sims, self.healthy):
+            p = np.abs(g) ** 2 * syy
+            if th.cross:
+                c = accelerance(self.f, th.cross_modes)
+                p = p + np.abs(c) ** 2 * sxx + 2.0 * np.real(g * np.conj(c) * syx)
+            out.append(p / self.h0 * (rough if hl else 1.0) + th.noise**2)
+        return out
 
     def residuals(self, th: Theta) -> np.ndarray:
         return np.concatenate([10 * np.log10(p) - m for p, m in zip(self.model(th), self.meas_db)])
@@ -349,7 +392,7 @@ def _fit_pass(cfg, records, sims, theta0: Theta, signs: bool = False):
     def residuals(v):
         return lin.residuals(theta0.with_vector(v))
 
-    low, high = _bounds(cfg, k, noise_ceiling(records, cfg.band))
+    low, high = _bounds(cfg, k, noise_ceiling(records, cfg.band), len(theta0.cross))
 
     def solve(x0):
         return scipy.optimize.least_squares(residuals, np.clip(x0, low + 1e-9, high - 1e-9), bounds=(low, high),
@@ -475,10 +518,10 @@ def calibrate(cfg: CalibrationConfig, *, progress: bool = False, workers: int | 
             pool = stack.enter_context(ProcessPoolExecutor(n_workers, mp_context=_mp_context()))
 
         def simulate_all(th):
-            """Every record's seat PSD at th, in record order (in the pool's processes if any)."""
+            """Every record's seat spectra at th, in record order (in the pool's processes if any)."""
             args = [(r.values, th, cfg.fs) for r in records]
             out = []
-            for spectrum in (pool.map(_seat_psd, args) if pool else map(_seat_psd, args)):
+            for spectrum in (pool.map(_seat_spectra, args) if pool else map(_seat_spectra, args)):
                 out.append(spectrum)
                 bar.update()
             return out
@@ -500,9 +543,9 @@ def calibrate(cfg: CalibrationConfig, *, progress: bool = False, workers: int | 
     return Calibration(theta, sigma, passes, out, f, spectra, cfg.band)
 
 
-def _seat_psd(args) -> np.ndarray:
+def _seat_spectra(args) -> tuple:
     values, theta, fs = args
-    return psd(simulate_record(values, theta, seat=True), fs)[1]
+    return seat_spectra(simulate_record(values, theta, seat=True), fs)
 
 
 def _sensor_run(args) -> np.ndarray:

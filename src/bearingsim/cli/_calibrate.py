@@ -41,7 +41,8 @@ def report(cfg, cal) -> dict:
 
     modes = [{"frequency_hz": f, "frequency_rel_sigma": rel(f"mode{i + 1}.frequency"), "damping_ratio": z,
               "damping_ratio_rel_sigma": rel(f"mode{i + 1}.damping_ratio"), "mass_kg": m, "sensor_gain": g,
-              "sensor_gain_sigma": rel(f"mode{i + 1}.sensor_gain")}
+              "sensor_gain_sigma": rel(f"mode{i + 1}.sensor_gain"),
+              "cross_gain": th.cross[i] if th.cross else None, "cross_gain_sigma": rel(f"mode{i + 1}.cross_gain")}
              for i, (f, z, m, g) in enumerate(th.modes)]
     return {"name": cfg.name, "config": str(cfg.path), "version": __version__, "band_hz": list(cfg.band),
             "modes": modes, "noise_density": th.noise, "noise_density_rel_sigma": rel("noise_density"),
@@ -123,7 +124,9 @@ def calibrate_cmd(
         g = m["sensor_gain_sigma"]
         typer.echo(f"  mode {i + 1}: {m['frequency_hz']:8.1f} Hz{pm(m['frequency_rel_sigma'])}, zeta "
                    f"{m['damping_ratio']:.4f}{pm(m['damping_ratio_rel_sigma'])}, seat mass {m['mass_kg']:g} kg, "
-                   f"sensor gain {m['sensor_gain']:+.3g}" + ("" if g is None else f" +-{g:.2g}"))
+                   f"sensor gain {m['sensor_gain']:+.3g}" + ("" if g is None else f" +-{g:.2g}")
+                   + ("" if m["cross_gain"] is None else f", cross gain {m['cross_gain']:+.3g}"
+                      + ("" if m["cross_gain_sigma"] is None else f" +-{m['cross_gain_sigma']:.2g}")))
     typer.echo(f"  noise floor {rep['noise_density']:.3g} m/s^2/sqrt(Hz){pm(rep['noise_density_rel_sigma'])}; "
                f"roughness {rep['roughness_rms_m'] * 1e9:.3g} nm rms{pm(rep['roughness_rms_rel_sigma'])}")
     if cfg.fit_unbalance:

@@ -235,7 +235,8 @@ def solve_system(system: BearingSystem, solver: Solver, output: Output, *, progr
     base = [ix["x"], ix["y"], ix["vx"], ix["vy"]]
     hous_states = [int(i) for pair in zip(*system.mode_columns) for i in pair]  # q_1x, q_1y, q_2x, ...
     gains = [m.sensor_gain for m in system.housing.modes] if housing else []
-    at_seat = all(g == 1.0 for g in gains)
+    cross = [m.cross_gain for m in system.housing.modes] if housing else []
+    at_seat = all(g == 1.0 for g in gains) and not any(cross)
     rec_states = list(range(system.n_states)) if output.ball_forces else base + hous_states
     rec_der = [ix["vx"], ix["vy"]] + [i + system.n_positions for i in hous_states]
     fs, q, duration, discard = output.fs, output.oversample, output.duration, output.discard
@@ -263,9 +264,10 @@ def solve_system(system: BearingSystem, solver: Solver, output: Output, *, progr
     if housing:
         chans += [modal_sum(cols[4::2]), modal_sum(cols[5::2]), modal_sum(der[:, 2::2].T),
                   modal_sum(der[:, 3::2].T)]
-        if not at_seat:
-            chans += [sum(g * a for g, a in zip(gains, der[:, 2::2].T)),
-                      sum(g * a for g, a in zip(gains, der[:, 3::2].T))]
+        if not at_seat:  # each channel its own axis by g_k, the other by h_k (structure.py)
+            ax, ay = der[:, 2::2].T, der[:, 3::2].T
+            chans += [sum(g * a + h * b for g, h, a, b in zip(gains, cross, ax, ay)),
+                      sum(g * a + h * b for g, h, a, b in zip(gains, cross, ay, ax))]
     forces = None
     if q == 1:
         t_out = res.t

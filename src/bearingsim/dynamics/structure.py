@@ -22,7 +22,13 @@ single-degree-of-freedom oscillators whose displacements add. The same holds in 
 are taken alike in x and y: a housing's two radial directions are seldom separated in the
 records a rig gives). The sensor at another point s reads a_s = sum_k g_k q_k'' with
 g_k = phi_sk / phi_bk, the ratio of mode shapes (1: the sensor at the seat). One mode with
-g = 1 is the pedestal. Static: x_o = F_o sum_k 1 / k_k. Far above every mode the seat moves as
+g = 1 is the pedestal. A mode whose shape at the sensor is not along the seat's motion (a
+housing that rocks: the seat moving along x tilts a sensor mounted on top, which reads along y)
+has a cross gain h_k, the ratio of the mode shape at the sensor, along the sensor's axis, to the
+seat's motion across it: the y channel reads sum_k (g_k q_ky'' + h_k q_kx''), the x channel
+sum_k (g_k q_kx'' + h_k q_ky'') (a symmetric reading, the same for both members of a pair of
+modes alike in x and y; Ewins 2000, Sect. 2.6: a response point's mode shape in each of its
+directions). With h_k = 0 (the default) each channel sees only its own axis. Static: x_o = F_o sum_k 1 / k_k. Far above every mode the seat moves as
 a mass 1 / sum_k (1 / m_k): the truncated sum leaves out the higher modes' residual
 flexibility (Ewins 2000, Sect. 4.7), a stiffness in series that the contact, two orders
 softer, dominates.
@@ -54,12 +60,16 @@ class StructuralMode:
         Modal damping c_k = 2 zeta_k m_k omega_k [N s/m].
     sensor_gain : float
         Mode-shape ratio g_k = phi_sk / phi_bk between the sensor and the seat [-].
+    cross_gain : float
+        Cross ratio h_k: the sensor's reading per unit seat motion across its axis [-] (module
+        docstring); 0 by default.
     """
 
     mass: float
     stiffness: float
     damping: float
     sensor_gain: float = 1.0
+    cross_gain: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "mass", number("mode.mass", self.mass, "a positive modal mass [kg]", low=0.0,
@@ -69,16 +79,18 @@ class StructuralMode:
         object.__setattr__(self, "damping", number("mode.damping", self.damping, "a damping >= 0 [N s/m]", low=0.0))
         object.__setattr__(self, "sensor_gain", number("mode.sensor_gain", self.sensor_gain,
                                                        "a finite mode-shape ratio [-]"))
+        object.__setattr__(self, "cross_gain", number("mode.cross_gain", self.cross_gain,
+                                                      "a finite mode-shape ratio [-]"))
 
     @classmethod
     def from_frequency(cls, frequency: float, mass: float, damping_ratio: float,
-                       sensor_gain: float = 1.0) -> "StructuralMode":
+                       sensor_gain: float = 1.0, cross_gain: float = 0.0) -> "StructuralMode":
         """Mode of natural frequency f_k [Hz], modal mass m_k [kg], damping ratio zeta_k [-]."""
         f = number("mode.frequency", frequency, "a positive natural frequency [Hz]", low=0.0, strict=True)
         m = number("mode.mass", mass, "a positive modal mass [kg]", low=0.0, strict=True)
         z = number("mode.damping_ratio", damping_ratio, "a damping ratio in [0, 1) [-]", low=0.0, high=1.0)
         k = m * (2 * math.pi * f) ** 2
-        return cls(m, k, 2 * z * math.sqrt(k * m), sensor_gain)
+        return cls(m, k, 2 * z * math.sqrt(k * m), sensor_gain, cross_gain)
 
     @property
     def natural_frequency(self) -> float:
@@ -91,22 +103,27 @@ class StructuralMode:
         return self.damping / (2 * math.sqrt(self.stiffness * self.mass))
 
     def to_dict(self) -> dict:
-        return {"frequency": self.natural_frequency, "damping_ratio": self.damping_ratio, "mass": self.mass,
-                "sensor_gain": self.sensor_gain}
+        d = {"frequency": self.natural_frequency, "damping_ratio": self.damping_ratio, "mass": self.mass,
+             "sensor_gain": self.sensor_gain}
+        if self.cross_gain:  # written only when there is one: rig files (and their digests) without stay as they were
+            d["cross_gain"] = self.cross_gain
+        return d
 
     @classmethod
     def from_dict(cls, d: dict) -> "StructuralMode":
-        """From ``{frequency, damping_ratio, mass[, sensor_gain]}`` (as :meth:`to_dict` writes)."""
+        """From ``{frequency, damping_ratio, mass[, sensor_gain, cross_gain]}`` (as :meth:`to_dict`
+        writes)."""
         if not isinstance(d, dict):
-            raise InputError("mode", d, "a table {frequency, damping_ratio, mass[, sensor_gain]}")
-        allowed = {"frequency", "damping_ratio", "mass", "sensor_gain"}
+            raise InputError("mode", d, "a table {frequency, damping_ratio, mass[, sensor_gain, cross_gain]}")
+        allowed = {"frequency", "damping_ratio", "mass", "sensor_gain", "cross_gain"}
         extra = set(d) - allowed
         if extra:
             raise InputError("mode", sorted(extra)[0], "keys among " + ", ".join(sorted(allowed)))
         missing = {"frequency", "damping_ratio", "mass"} - set(d)
         if missing:
             raise InputError("mode", sorted(missing)[0], "a mode with frequency, damping_ratio and mass")
-        return cls.from_frequency(d["frequency"], d["mass"], d["damping_ratio"], d.get("sensor_gain", 1.0))
+        return cls.from_frequency(d["frequency"], d["mass"], d["damping_ratio"], d.get("sensor_gain", 1.0),
+                                  d.get("cross_gain", 0.0))
 
 
 @dataclass(frozen=True)
@@ -186,15 +203,17 @@ class Structure:
         object.__setattr__(self, "modes", modes)
 
     @classmethod
-    def from_modes(cls, frequencies, masses, damping_ratios, sensor_gains=None) -> "Structure":
-        """Modes from parallel sequences of f_k [Hz], m_k [kg], zeta_k [-] (and g_k [-])."""
+    def from_modes(cls, frequencies, masses, damping_ratios, sensor_gains=None, cross_gains=None) -> "Structure":
+        """Modes from parallel sequences of f_k [Hz], m_k [kg], zeta_k [-] (and g_k, h_k [-])."""
         n = len(frequencies)
         gains = [1.0] * n if sensor_gains is None else list(sensor_gains)
-        if not (len(masses) == len(damping_ratios) == len(gains) == n):
-            raise InputError("structure.modes", (len(frequencies), len(masses), len(damping_ratios), len(gains)),
-                             "as many masses, damping ratios and sensor gains as frequencies")
-        return cls(tuple(StructuralMode.from_frequency(f, m, z, g)
-                         for f, m, z, g in zip(frequencies, masses, damping_ratios, gains)))
+        cross = [0.0] * n if cross_gains is None else list(cross_gains)
+        if not (len(masses) == len(damping_ratios) == len(gains) == len(cross) == n):
+            raise InputError("structure.modes", (len(frequencies), len(masses), len(damping_ratios), len(gains),
+                                                 len(cross)),
+                             "as many masses, damping ratios and sensor (and cross) gains as frequencies")
+        return cls(tuple(StructuralMode.from_frequency(f, m, z, g, h)
+                         for f, m, z, g, h in zip(frequencies, masses, damping_ratios, gains, cross)))
 
     @property
     def static_compliance(self) -> float:
@@ -203,8 +222,8 @@ class Structure:
 
     @property
     def sensor_at_seat(self) -> bool:
-        """True when every g_k = 1 (the sensor reads the seat's acceleration)."""
-        return all(m.sensor_gain == 1.0 for m in self.modes)
+        """True when every g_k = 1 and h_k = 0 (the sensor reads the seat's acceleration)."""
+        return all(m.sensor_gain == 1.0 and m.cross_gain == 0.0 for m in self.modes)
 
     def to_dict(self) -> dict:
         return {"modes": [m.to_dict() for m in self.modes]}
