@@ -184,11 +184,13 @@ def print_theta(name, cfg, cal):
     return rep
 
 
-def part_a(quick: bool, workers: int | None = None, fe_config: Path = FE_CONFIG) -> dict:
+def part_a(quick: bool, workers: int | None = None, fe_config: Path = FE_CONFIG, cross_axis: bool = False) -> dict:
     from bearingsim.calibration.config import read_config
     from bearingsim.calibration.fit import calibrate
 
     cfg = read_config(fe_config)
+    if cross_axis:
+        cfg = dataclasses.replace(cfg, cross_axis=True)
     t0 = time.perf_counter()
     cal = calibrate(cfg, workers=workers)
     rep = print_theta("(a) fan-end rig, calibrated on " + ", ".join(r.label for r in cfg.records), cfg, cal)
@@ -313,8 +315,8 @@ def _captured(fn, *args):
     return buf.getvalue(), res
 
 
-def fan_end(quick: bool, workers: int | None = None, fe_config: Path = FE_CONFIG):
-    a = part_a(quick, workers, fe_config)
+def fan_end(quick: bool, workers: int | None = None, fe_config: Path = FE_CONFIG, cross_axis: bool = False):
+    a = part_a(quick, workers, fe_config, cross_axis)
     c = part_c(a)
     return a, c
 
@@ -326,6 +328,8 @@ def main(argv=None) -> int:
     ap.add_argument("--fe-config", type=Path, default=FE_CONFIG,
                     help="the fan-end calibration (default examples/cwru-fe-calibration.toml; "
                          "examples/cwru-fe-calibration-load.toml adds the fitted rotating load)")
+    ap.add_argument("--cross-axis", action="store_true", help="fit the fan-end modes' cross gains too (cross-axis = true)")
+    ap.add_argument("--fan-end-only", action="store_true", help="part (a) and (c) only, in this process")
     ap.add_argument("--jobs", type=int, default=2, help="processes: 2 runs the fan-end and drive-end parts side by side")
     args = ap.parse_args(argv)
     needed = [DATA / "cwru-fe" / "GRADES.csv", DATA / "cwru" / "97.mat"]
@@ -334,26 +338,29 @@ def main(argv=None) -> int:
               f"relative to the repository root, or BEARINGSIM_DATA)")
         return 0
     t0 = time.perf_counter()
-    if args.jobs > 1:
+    if args.jobs > 1 and not args.fan_end_only:
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(2) as ex:
             # one process per calibration inside each part: the two parts already fill 2 cores
-            fa = ex.submit(_captured, fan_end, args.quick, 1, args.fe_config)
+            fa = ex.submit(_captured, fan_end, args.quick, 1, args.fe_config, args.cross_axis)
             fb = ex.submit(_captured, part_b, args.quick, 1)
             (ta, (a, c)), (tb, b) = fa.result(), fb.result()
         print(ta + tb, end="")
     else:
-        a, c = fan_end(args.quick, None, args.fe_config)
-        b = part_b(args.quick)
+        a, c = fan_end(args.quick, None, args.fe_config, args.cross_axis)
+        b = None if args.fan_end_only else part_b(args.quick)
     print(f"\ntargets (issue 13): rms +-{RMS_TARGET_DB:g} dB and envelope harmonics 1-3 +-{ENV_TARGET_DB:g} dB as "
           f"medians over held-out records; healthy rms +-3 dB")
     sa = a["summary"]["all"]
-    print(f"  fan-end held out ({sa['n']}): rms median {sa['rms_median_db']:+.1f} dB, envelope median "
-          f"{sa['envelope_median_db']:+.1f} dB; drive-end LOO ({b['loo_summary']['all']['n']}): rms median "
-          f"{b['loo_summary']['all']['rms_median_db']:+.1f} dB, envelope median "
-          f"{b['loo_summary']['all']['envelope_median_db']:+.1f} dB; healthy DE (contaminated reference) "
-          f"{b['healthy_median_db']:+.1f} dB")
+    line = (f"  fan-end held out ({sa['n']}): rms median {sa['rms_median_db']:+.1f} dB, envelope median "
+            f"{sa['envelope_median_db']:+.1f} dB")
+    if b is not None:
+        line += (f"; drive-end LOO ({b['loo_summary']['all']['n']}): rms median "
+                 f"{b['loo_summary']['all']['rms_median_db']:+.1f} dB, envelope median "
+                 f"{b['loo_summary']['all']['envelope_median_db']:+.1f} dB; healthy DE (contaminated reference) "
+                 f"{b['healthy_median_db']:+.1f} dB")
+    print(line)
     print(f"total {time.perf_counter() - t0:.0f} s")
     if args.json:
         a = {k: v for k, v in a.items() if k not in ("theta", "cfg")}

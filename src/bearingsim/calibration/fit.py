@@ -354,15 +354,23 @@ class _Linearised:
         self.sims = [tuple(part[sel] for part in s) for s in sims]
 
     def model(self, th: Theta) -> list:
-        g = accelerance(self.f, th.modes)
+        from bearingsim.dynamics.transfer import mode_accelerance
+
+        col = np.asarray  # the modes as a column against the frequencies' row: one (K, F) table
+        base = mode_accelerance(self.f[None, :], col(th.frequencies)[:, None], col(th.zetas)[:, None],
+                                1.0 / col(th.masses)[:, None])
+        g = col(th.gains) @ base  # = accelerance(f, th.modes), both gains on the same modal table
+        g2 = np.abs(g) ** 2 / self.h0
+        if th.cross:
+            c = col(th.cross) @ base
+            c2, gc = np.abs(c) ** 2 / self.h0, 2.0 * g * np.conj(c) / self.h0
         rough = (th.roughness / self.theta0.roughness) ** 2
         out = []
         for (syy, sxx, syx), hl in zip(self.sims, self.healthy):
-            p = np.abs(g) ** 2 * syy
+            p = g2 * syy
             if th.cross:
-                c = accelerance(self.f, th.cross_modes)
-                p = p + np.abs(c) ** 2 * sxx + 2.0 * np.real(g * np.conj(c) * syx)
-            out.append(p / self.h0 * (rough if hl else 1.0) + th.noise**2)
+                p = p + c2 * sxx + (gc.real * syx.real - gc.imag * syx.imag)
+            out.append(p * (rough if hl else 1.0) + th.noise**2)
         return out
 
     def residuals(self, th: Theta) -> np.ndarray:
