@@ -9,11 +9,12 @@ family's squared-envelope harmonics 1-3, dB re 1 (m/s^2)^2).
 
 (a) Fan-end rig (examples/cwru-fe-calibration.toml: 97 FE healthy, 278 inner, 282 ball, 294
     outer @6, all 0 hp / 0.007 in, cross gains fitted; --fe-config
-    examples/cwru-fe-calibration-load.toml adds 298 outer @3 and a fitted rotating load): the other
-    fan-end records (loads 0-3 hp, 0.007-0.021 in, outer race at 3, 6, 12 o'clock). Medians per fault type and overall, and the fraction within
-    +-3 dB (rms) and +-6 dB (median of the envelope harmonics 1-3), the issue's targets. Also the
-    FE channel of 105/118/130 (the fan-end bearing healthy, but the drive-end fault's vibration
-    on it) against the rig's healthy prediction.
+    examples/cwru-fe-calibration-load.toml adds 298 outer @3 and a fitted rotating load): the
+    other fan-end records (loads 0-3 hp, 0.007-0.021 in, outer race at 3, 6, 12 o'clock).
+    Medians per fault type and overall, and the fraction within +-3 dB (rms) and +-6 dB (median
+    of the envelope harmonics 1-3), the issue's targets. Also the FE channel of 105/118/130 (the
+    fan-end bearing healthy, but the drive-end fault's vibration on it) against the rig's
+    healthy prediction.
 (b) Drive-end rig (examples/cwru-de-calibration.toml): leave-one-out over its three fault records
     (calibrate on 97 + two faults, predict the third); then the rig calibrated on all four
     predicting a healthy 6205 at the speed of every fan-end record, against those records' DE
