@@ -115,8 +115,8 @@ def read_config(path) -> CalibrationConfig:
     c = _table(data, "calibrate", "")
     if not c:
         raise InputError("config", str(path), "a file with a [calibrate] table")
-    allowed = {"name", "fs", "band", "modes", "seat-mass", "duration", "discard", "iterations", "fit-unbalance", "cross-axis", "rig",
-               "record"}
+    allowed = {"name", "fs", "band", "modes", "seat-mass", "duration", "discard", "iterations", "fit-unbalance",
+               "cross-axis", "rig", "record"}
     for key in c:
         if key not in allowed:
             raise InputError(f"calibrate.{key}", c[key], "one of " + ", ".join(sorted(allowed)))

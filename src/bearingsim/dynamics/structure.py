@@ -27,11 +27,11 @@ housing that rocks: the seat moving along x tilts a sensor mounted on top, which
 has a cross gain h_k, the ratio of the mode shape at the sensor, along the sensor's axis, to the
 seat's motion across it: the y channel reads sum_k (g_k q_ky'' + h_k q_kx''), the x channel
 sum_k (g_k q_kx'' + h_k q_ky'') (a symmetric reading, the same for both members of a pair of
-modes alike in x and y; Ewins 2000, Sect. 2.6: a response point's mode shape in each of its
-directions). With h_k = 0 (the default) each channel sees only its own axis. Static: x_o = F_o sum_k 1 / k_k. Far above every mode the seat moves as
-a mass 1 / sum_k (1 / m_k): the truncated sum leaves out the higher modes' residual
-flexibility (Ewins 2000, Sect. 4.7), a stiffness in series that the contact, two orders
-softer, dominates.
+modes alike in x and y; Ewins 2000, Ch. 2: a mode shape has a component in each direction of
+each point). With h_k = 0 (the default) each channel sees only its own axis.
+Static: x_o = F_o sum_k 1 / k_k. Far above every mode the seat moves as a mass
+1 / sum_k (1 / m_k): the truncated sum leaves out the higher modes' residual flexibility (Ewins
+2000, Sect. 4.7), a stiffness in series that the contact, two orders softer, dominates.
 """
 
 from __future__ import annotations
@@ -105,7 +105,7 @@ class StructuralMode:
     def to_dict(self) -> dict:
         d = {"frequency": self.natural_frequency, "damping_ratio": self.damping_ratio, "mass": self.mass,
              "sensor_gain": self.sensor_gain}
-        if self.cross_gain:  # written only when there is one: rig files (and their digests) without stay as they were
+        if self.cross_gain:  # only when there is one: rig files without (and their digests) stay as they were
             d["cross_gain"] = self.cross_gain
         return d
 
