@@ -224,11 +224,13 @@ def part_a(quick: bool, workers: int | None = None, fe_config: Path = FE_CONFIG,
             "healthy_fe_channel_of_de_faults": healthy, "theta": cal.theta, "cfg": cfg}
 
 
-def part_b(quick: bool, workers: int | None = None) -> dict:
+def part_b(quick: bool, workers: int | None = None, cross_axis: bool = False) -> dict:
     from bearingsim.calibration.config import read_config
     from bearingsim.calibration.fit import calibrate
 
     cfg = read_config(DE_CONFIG)
+    if cross_axis:
+        cfg = dataclasses.replace(cfg, cross_axis=True)
     loo = []
     fits = []
     for out_spec in [r for r in cfg.records if r.fault != "none"]:
@@ -330,8 +332,9 @@ def main(argv=None) -> int:
     ap.add_argument("--fe-config", type=Path, default=FE_CONFIG,
                     help="the fan-end calibration (default examples/cwru-fe-calibration.toml; "
                          "examples/cwru-fe-calibration-load.toml adds the fitted rotating load)")
-    ap.add_argument("--cross-axis", action="store_true", help="fit the fan-end modes' cross gains too (cross-axis = true)")
+    ap.add_argument("--cross-axis", action="store_true", help="fit the modes' cross gains too (cross-axis = true)")
     ap.add_argument("--fan-end-only", action="store_true", help="part (a) and (c) only, in this process")
+    ap.add_argument("--drive-end-only", action="store_true", help="part (b) only, in this process")
     ap.add_argument("--jobs", type=int, default=2, help="processes: 2 runs the fan-end and drive-end parts side by side")
     args = ap.parse_args(argv)
     needed = [DATA / "cwru-fe" / "GRADES.csv", DATA / "cwru" / "97.mat"]
@@ -340,32 +343,36 @@ def main(argv=None) -> int:
               f"relative to the repository root, or BEARINGSIM_DATA)")
         return 0
     t0 = time.perf_counter()
-    if args.jobs > 1 and not args.fan_end_only:
+    if args.jobs > 1 and not (args.fan_end_only or args.drive_end_only):
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(2) as ex:
             # one process per calibration inside each part: the two parts already fill 2 cores
             fa = ex.submit(_captured, fan_end, args.quick, 1, args.fe_config, args.cross_axis)
-            fb = ex.submit(_captured, part_b, args.quick, 1)
+            fb = ex.submit(_captured, part_b, args.quick, 1, args.cross_axis)
             (ta, (a, c)), (tb, b) = fa.result(), fb.result()
         print(ta + tb, end="")
     else:
-        a, c = fan_end(args.quick, None, args.fe_config, args.cross_axis)
-        b = None if args.fan_end_only else part_b(args.quick)
+        a = c = None
+        if not args.drive_end_only:
+            a, c = fan_end(args.quick, None, args.fe_config, args.cross_axis)
+        b = None if args.fan_end_only else part_b(args.quick, None, args.cross_axis)
     print(f"\ntargets (issue 13): rms +-{RMS_TARGET_DB:g} dB and envelope harmonics 1-3 +-{ENV_TARGET_DB:g} dB as "
           f"medians over held-out records; healthy rms +-3 dB")
-    sa = a["summary"]["all"]
-    line = (f"  fan-end held out ({sa['n']}): rms median {sa['rms_median_db']:+.1f} dB, envelope median "
-            f"{sa['envelope_median_db']:+.1f} dB")
+    parts = []
+    if a is not None:
+        sa = a["summary"]["all"]
+        parts.append(f"fan-end held out ({sa['n']}): rms median {sa['rms_median_db']:+.1f} dB, envelope median "
+                     f"{sa['envelope_median_db']:+.1f} dB")
     if b is not None:
-        line += (f"; drive-end LOO ({b['loo_summary']['all']['n']}): rms median "
-                 f"{b['loo_summary']['all']['rms_median_db']:+.1f} dB, envelope median "
-                 f"{b['loo_summary']['all']['envelope_median_db']:+.1f} dB; healthy DE (contaminated reference) "
-                 f"{b['healthy_median_db']:+.1f} dB")
-    print(line)
+        loo = b["loo_summary"]["all"]
+        parts.append(f"drive-end LOO ({loo['n']}): rms median {loo['rms_median_db']:+.1f} dB, envelope median "
+                     f"{loo['envelope_median_db']:+.1f} dB; healthy DE (contaminated reference) "
+                     f"{b['healthy_median_db']:+.1f} dB")
+    print("  " + "; ".join(parts))
     print(f"total {time.perf_counter() - t0:.0f} s")
     if args.json:
-        a = {k: v for k, v in a.items() if k not in ("theta", "cfg")}
+        a = a and {k: v for k, v in a.items() if k not in ("theta", "cfg")}
         Path(args.json).write_text(json.dumps({"fan_end": a, "drive_end": b, "label_independence": c}, indent=1,
                                               default=float))
     return 0
