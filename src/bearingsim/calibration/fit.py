@@ -356,7 +356,12 @@ class _Linearised:
     def model(self, th: Theta) -> list:
         from bearingsim.dynamics.transfer import mode_accelerance
 
-        col = np.asarray  # the modes as a column against the frequencies' row: one (K, F) table
+        # The modes as a column against the frequencies' row: one (K, F) table for both gains.
+        # accelerance() (the seat's h0 above) keeps its own loop on purpose: the fit is
+        # ill-conditioned, and computing h0 through this table (a rounding-level change) moves the
+        # drive-end rig to another local optimum, so the shipped rigs would no longer be what
+        # `bearingsim calibrate` writes.
+        col = np.asarray
         base = mode_accelerance(self.f[None, :], col(th.frequencies)[:, None], col(th.zetas)[:, None],
                                 1.0 / col(th.masses)[:, None])
         g = col(th.gains) @ base  # = accelerance(f, th.modes), both gains on the same modal table
