@@ -154,6 +154,32 @@ def test_ctrl_c_while_the_command_line_starts_is_one_line(delay):
         assert len([ln for ln in err.strip().splitlines() if ln.strip()]) == 1, err
 
 
+@pytest.mark.parametrize("when", ["after the import", "before the import"])
+def test_ctrl_c_between_the_scripts_import_and_main_is_one_line(when):
+    # The generated console script runs `sys.argv[0] = ...` after importing bearingsim._entry and
+    # before calling main(); a Ctrl-C landing there (CI under load, the delay-0 case above) was a
+    # KeyboardInterrupt traceback. Here the signal lands in that window on purpose, every time.
+    # "before the import": a process that ignores SIGINT (nohup) must go on ignoring it.
+    ignore = when == "before the import"
+    code = (
+        "import os, signal, sys\n"
+        + ("signal.signal(signal.SIGINT, signal.SIG_IGN)\n" if ignore else "")
+        + "from bearingsim._entry import main\n"
+        "os.kill(os.getpid(), signal.SIGINT)\n"
+        "sys.argv[0] = 'bearingsim'\n"
+        "print('survived', flush=True)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                       env=dict(os.environ, PYTHONPATH=str(SRC)))
+    assert "Traceback" not in r.stderr, r.stderr
+    if ignore:
+        assert r.returncode == 0 and "survived" in r.stdout, (r.returncode, r.stderr)
+    else:
+        assert r.returncode == 130, (r.returncode, r.stderr)
+        assert r.stderr.strip() == "interrupted (while starting)", r.stderr
+        assert "survived" not in r.stdout
+
+
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="zombie state read from /proc (Linux)")
 def test_a_driver_that_exited_but_is_not_reaped_counts_as_gone():
     # The workers' watchdog asked kill(pid, 0), which a zombie still answers: a worker blocked on
