@@ -292,15 +292,22 @@ def part_c(a: dict) -> dict:
         values = record_values(cfg, spec, shaft)
         with_n = simulate_record(values, theta, noise=True)
         without = simulate_record(values, quiet, noise=True)
+        bare = simulate_record(values, theta)  # neither the noise floor nor the background lines
         part = with_n - without
+        background = with_n - bare  # what the sensor adds: the noise floor and the rig's lines
         ref = noise_floor(part.size, cfg.fs, theta.noise, seed=0)
         same = bool(np.allclose(part, ref, rtol=0, atol=1e-12 * max(1.0, float(np.abs(with_n).max()))))
         noise_ref = part if noise_ref is None else noise_ref
+        background_ref = background if fault == "none" else background_ref
         rows.append({"fault": fault, "rms_with_noise": float(np.std(with_n)), "rms_without_noise": float(np.std(without)),
                      "rms_noise_part": float(np.std(part)), "noise_part_is_noise_floor": same,
-                     "noise_part_same_as_healthy": bool(np.allclose(part, noise_ref, atol=1e-12))})
+                     "noise_part_same_as_healthy": bool(np.allclose(part, noise_ref, atol=1e-12)),
+                     "rms_background_part": float(np.std(background)),
+                     "background_part_same_as_healthy": bool(np.allclose(background, background_ref, rtol=0,
+                                                                         atol=1e-12))})
         print(f"  {fault:6s} {rows[-1]['rms_with_noise']:14.4g} {rows[-1]['rms_without_noise']:12.4g} "
-              f"{rows[-1]['rms_noise_part']:16.4g}  {same}")
+              f"{rows[-1]['rms_noise_part']:16.4g}  {same}   background (noise + {len(theta.lines)} lines) "
+              f"{rows[-1]['rms_background_part']:.4g}, same as healthy: {rows[-1]['background_part_same_as_healthy']}")
     h = rows[0]
     print(f"  healthy run: rms {h['rms_with_noise']:.3g} m/s^2, of which noise only {h['rms_noise_part']:.3g} "
           f"({20 * math.log10(h['rms_noise_part'] / h['rms_with_noise']):+.1f} dB): the healthy level is the "

@@ -1,10 +1,11 @@
 """``bearingsim sweep`` on a calibrated rig: a case is exactly ``bearingsim simulate --rig`` with
-the same values; the dataset carries the rig file; a changed rig file is not resumed into; a
+the same values (the rig's modes and its background lines); the dataset carries the rig file; a changed rig file is not resumed into; a
 housing with a rig exits 2 in one line."""
 
 from __future__ import annotations
 
 import hashlib
+import json
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +31,12 @@ sensor_gain = 1.5
 frequency = 1200.0
 damping_ratio = 0.05
 mass = 5.0
+[[rig.lines]]
+frequency = 2100.0
+rms = 0.05
+[[rig.lines]]
+order = 2.0
+rms = 0.02
 """
 
 SWEEP = """[sweep]
@@ -82,6 +89,9 @@ def test_a_rig_case_is_simulate_rig(cli, rig_sweep, tmp_path):
         with xr.open_dataset(nc) as direct:
             for name in ("accel_y", "acceleration_y", "housing_acceleration_y", "displacement_x"):
                 assert np.array_equal(case[name].values, direct[name].values), (i, name)
+            # the rig's lines are on the sensor, the 2x line at the run's speed
+            np.testing.assert_allclose(json.loads(direct.attrs["options"])["sensor"]["lines"],
+                                       [[2100.0, 0.05], [2 * 1750 / 60, 0.02]], rtol=1e-12)
     again = cli("sweep", rig_sweep, "--out", out, "--workers", "0", "--no-progress")
     assert again.code == 0 and "nothing computed, 4 already done" in again.out
     (tmp_path / "rig.toml").write_text("# a new header\n" + RIG)  # the same rig: resumed

@@ -172,9 +172,48 @@ def test_rig_file_round_trips(tmp_path):
     (('[calibrate.rig]', '[calibrate.rig]\nrpm = "1797 rpm"'), "calibrate.rig.rpm"),
     (('iterations = 4', 'iterations = 4\nfit-unbalance = "yes"'), "calibrate.fit-unbalance"),
     (('[calibrate.rig]', 'fit-unbalance = true\n[calibrate.rig]\nunbalance = "2 N"'), "calibrate.rig.unbalance"),
+    (('iterations = 4', 'iterations = 4\nbackground-lines = 1'), "calibrate.background-lines"),
 ])
 def test_config_errors_name_the_field(tmp_path, edit, field):
     p = _config(tmp_path, RECORDS)
     p.write_text(p.read_text().replace(*edit))
     with pytest.raises(InputError, match=field.replace("[", r"\[").replace("]", r"\]")):
         read_config(p)
+
+
+def test_background_lines_need_a_healthy_record(tmp_path):
+    p = _config(tmp_path, RECORDS[1:], extra=("background-lines = true",))
+    with pytest.raises(InputError, match="calibrate.background-lines.*healthy record"):
+        read_config(p)
+    assert read_config(_config(tmp_path, RECORDS, extra=("background-lines = true",))).background_lines
+
+
+def test_a_rigs_background_lines_are_measured_and_the_modes_still_recovered(tmp_path):
+    # The true rig's sensor also records two lines (a fixed tone and the shaft's 2x, 10-25 dB
+    # above the floor in the fit's 0.4 s records): the calibration measures them on the healthy
+    # record, adds them to its model, and recovers the modes as without them.
+    from bearingsim.dynamics.background import BackgroundLine
+
+    true = dataclasses.replace(TRUE, lines=(BackgroundLine(0.3, frequency=1500.0), BackgroundLine(0.1, order=2.0)))
+    cfg = read_config(_config(tmp_path, RECORDS, extra=("background-lines = true",)))
+    for spec in cfg.records:
+        x = simulate_record(record_values(cfg, spec, 1797 / 60), true, noise=True, seed=7)
+        np.savez(tmp_path / f"{spec.label}.npz", x=x, fs=12e3, shaft_hz=1797 / 60, units="m/s^2")
+    cal = calibrate(cfg)
+    th = cal.theta
+    # the two lines, and (weaker) lines of the simulated bearing itself: its roughness is one
+    # profile that every revolution repeats, so it rings the modes at bearing frequencies
+    hz = [line.hz(1797 / 60) for line in th.lines]
+    found = [th.lines[int(np.argmin(np.abs(np.asarray(hz) - f)))] for f in (59.9, 1500.0)]
+    assert [line.hz(1797 / 60) for line in found] == pytest.approx([59.9, 1500.0], abs=0.5)
+    assert found[0].order == 2.0 and found[1].frequency is not None
+    # 0.4 s at 20 Hz bins: the floor's scatter under a line moves its rms by a few per cent
+    assert [line.rms for line in found] == pytest.approx([0.1, 0.3], rel=0.15)
+    order = np.argsort(th.frequencies)
+    # the tolerances of test_a_synthetic_rig_is_recovered
+    np.testing.assert_allclose(np.asarray(th.frequencies)[order], TRUE.frequencies, rtol=0.005)
+    np.testing.assert_allclose(np.asarray(th.zetas)[order], TRUE.zetas, rtol=0.1)
+    np.testing.assert_allclose(np.asarray(th.gains)[order], TRUE.gains, rtol=0.1)
+    assert th.noise == pytest.approx(TRUE.noise, rel=0.1)
+    for rec in cal.records:
+        assert abs(rec["rms_db"]) < 1.0, rec

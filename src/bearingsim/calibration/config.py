@@ -15,6 +15,8 @@ simulate options, the records of that rig with their known conditions, and the f
                                   # whose fault lies outside the static load zone
     cross-axis = false            # also fit each mode's cross gain (the sensor reading the seat's
                                   # motion across its axis), fit.py
+    background-lines = false      # measure the rig's background lines (motor tones, mains and
+                                  # shaft harmonics) on the healthy record, calibration/lines.py
 
     [calibrate.rig]               # known rig options (simulate's names), kept in the rig file
     bearing = "skf-6205-2rs-jem"
@@ -84,12 +86,14 @@ class CalibrationConfig:
     records: tuple[RecordSpec, ...]
     fit_unbalance: bool = False
     cross_axis: bool = False
+    background_lines: bool = False
 
     def to_dict(self) -> dict:
         return {"name": self.name, "config": str(self.path), "fs": self.fs, "band": list(self.band),
                 "modes": self.n_modes, "seat_mass": self.seat_mass, "duration": self.duration, "discard": self.discard,
                 "iterations": self.iterations, "fit_unbalance": self.fit_unbalance,
-                "cross_axis": self.cross_axis, "rig": dict(self.rig_options),
+                "cross_axis": self.cross_axis, "background_lines": self.background_lines,
+                "rig": dict(self.rig_options),
                 "records": [{"label": r.label, "file": str(r.file), "channel": r.channel, "fs": r.fs,
                              **{k: v for k, v in r.run.items()}} for r in self.records]}
 
@@ -116,7 +120,7 @@ def read_config(path) -> CalibrationConfig:
     if not c:
         raise InputError("config", str(path), "a file with a [calibrate] table")
     allowed = {"name", "fs", "band", "modes", "seat-mass", "duration", "discard", "iterations", "fit-unbalance",
-               "cross-axis", "rig", "record"}
+               "cross-axis", "background-lines", "rig", "record"}
     for key in c:
         if key not in allowed:
             raise InputError(f"calibrate.{key}", c[key], "one of " + ", ".join(sorted(allowed)))
@@ -148,6 +152,9 @@ def read_config(path) -> CalibrationConfig:
     cross_axis = c.get("cross-axis", False)
     if not isinstance(cross_axis, bool):
         raise InputError("calibrate.cross-axis", cross_axis, "true or false")
+    background_lines = c.get("background-lines", False)
+    if not isinstance(background_lines, bool):
+        raise InputError("calibrate.background-lines", background_lines, "true or false")
     rig = _table(c, "rig", "calibrate.")
     for key, value in rig.items():
         name = canonical(key)
@@ -185,5 +192,8 @@ def read_config(path) -> CalibrationConfig:
         if units is not None and not isinstance(units, str):
             raise InputError(f"{where}.units", units, "a unit such as g or m/s^2")
         specs.append(RecordSpec(str(r.get("label", f.stem)), f, str(r.get("channel", "DE")), rfs, units, run))
+    if background_lines and not any(spec.fault == "none" for spec in specs):
+        raise InputError("calibrate.background-lines", True, "false, or a healthy record (fault = \"none\") "
+                         "to measure the lines on")
     return CalibrationConfig(str(c.get("name", p.stem)), p, fs, (lo, hi), n_modes, seat_mass, duration, discard, iterations,
-                             dict(rig), tuple(specs), fit_unbalance, cross_axis)
+                             dict(rig), tuple(specs), fit_unbalance, cross_axis, background_lines)

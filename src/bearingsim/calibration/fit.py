@@ -20,6 +20,11 @@ with the g_k: a fault whose force on the outer race is across the sensor's axis 
 pit at 3 o'clock under a sensor at 12) is seen only through it. The fit then needs the seat's x
 and y spectra and their cross spectrum (:func:`seat_spectra`).
 
+With ``background-lines = true`` the rig's background lines (the motor's tones, mains and shaft
+harmonics: what the sensor records that no bearing model makes, :mod:`bearingsim.dynamics.background`)
+are measured on the healthy record first (:func:`background_lines`; measured, not fitted), added
+to every record's model PSD, and kept in the rig file: the modes are then not fitted to tones.
+
 With ``fit-unbalance = true`` the fit also finds a rotating radial load on the shaft, stated as an
 unbalance m e [kg m] (F_u = m e Omega^2, the study's Eqs. 29-30): what loads an outer-race position
 outside the static load zone once per revolution (unbalance, coupling and misalignment forces at
@@ -44,7 +49,8 @@ linear: the seat's acceleration is A(f) = H(f; theta) F_o(f), H the modal accele
 1. simulates every record with the current theta_i (the two-way model, noise-free), giving its
    seat-acceleration PSD S_j(f);
 2. fits theta by ``scipy.optimize.least_squares`` to the model
-   PSD_j(f; theta) = |H(f; theta)|^2 / |H(f; theta_i)|^2 S_j(f) c_j(r) + n^2,
+   PSD_j(f; theta) = |H(f; theta)|^2 / |H(f; theta_i)|^2 S_j(f) c_j(r) + n^2 (+ B_j(f), the
+   background lines' PSD at the record's speed, when they are measured),
    i.e. the structure's effect on F_o held fixed at theta_i's (c_j = (r / r_i)^2 for a healthy
    record, whose dynamic force is the roughness's, linear in its amplitude; 1 for a faulty one);
 3. repeats with theta_{i+1}, until theta moves by less than :data:`CONVERGED` (relative) or the
@@ -84,6 +90,10 @@ LOSS_SCALE_DB = 3.0
 #: A pass is the last when no fitted parameter moves by more than this (relative) [-].
 CONVERGED = 0.02
 
+#: Penalty per unit of overlap of two modes' half-power bands [dB] (:func:`mode_overlap`): large
+#: against the spectral residuals (a few dB), so that a fit keeps its modes apart.
+OVERLAP_PENALTY_DB = 100.0
+
 BOUNDS = {"zeta": (0.003, 0.3), "gain": 1000.0, "noise": (1e-7, 1e-2), "roughness": (1e-11, 2e-6)}
 
 
@@ -97,6 +107,7 @@ class Measured:
     shaft_hz: float
     values: dict
     psd: np.ndarray = field(repr=False, default=None)
+    background: np.ndarray | float = field(repr=False, default=0.0)  # the rig's lines' PSD, as psd() gives it
 
 
 def load_record(spec: RecordSpec, fs: float):
@@ -178,6 +189,7 @@ class Theta:
     masses: tuple
     unbalance: float = 0.0  # rotating load m e [kg m] (fit_unbalance); not in the vector
     cross: tuple = ()  # cross gains h_k (cross-axis); () when not fitted
+    lines: tuple = ()  # background lines (background-lines), measured, not fitted; not in the vector
 
     def vector(self) -> np.ndarray:
         """[ln f_k, ln zeta_k, g_k, (h_k,) ln n, ln r]: logarithms of the positive parameters;
@@ -189,9 +201,9 @@ class Theta:
         v = np.asarray(v, dtype=float)
         k = len(self.frequencies)
         c = len(self.cross)
-        return Theta(tuple(np.exp(v[:k])), tuple(np.exp(v[k:2 * k])), tuple(v[2 * k:3 * k]),
-                     float(np.exp(v[3 * k + c])), float(np.exp(v[3 * k + c + 1])), self.masses, self.unbalance,
-                     tuple(v[3 * k:3 * k + c]))
+        return dataclasses.replace(self, frequencies=tuple(np.exp(v[:k])), zetas=tuple(np.exp(v[k:2 * k])),
+                                   gains=tuple(v[2 * k:3 * k]), noise=float(np.exp(v[3 * k + c])),
+                                   roughness=float(np.exp(v[3 * k + c + 1])), cross=tuple(v[3 * k:3 * k + c]))
 
     def with_unbalance(self, me: float) -> "Theta":
         return dataclasses.replace(self, unbalance=float(me))
@@ -237,9 +249,10 @@ def record_values(cfg: CalibrationConfig, spec: RecordSpec, shaft_hz: float) -> 
 def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seat: bool = False, seed: int = 0,
                     progress: bool = False):
     """The rig's signal for one record's condition at theta [m/s^2] at the output rate: what the
-    sensor reads (sum_k g_k q_ky'' + h_k q_kx''), plus the noise floor when ``noise``; or, with
-    ``seat``, the seat's own acceleration, columns x and y (what a fit pass divides by the seat
-    accelerance)."""
+    sensor reads (sum_k g_k q_ky'' + h_k q_kx''), plus the noise floor and the background lines
+    when ``noise``; or, with ``seat``, the seat's own acceleration, columns x and y (what a fit
+    pass divides by the seat accelerance)."""
+    from bearingsim.dynamics.background import lines_in_hz
     from bearingsim.dynamics.sensor import Sensor
     from bearingsim.dynamics.simulate import simulate
     from bearingsim.options import build_run
@@ -252,7 +265,8 @@ def simulate_record(values: dict, theta: Theta, *, noise: bool = False, seat: bo
     run = build_run(v)
     opts = dict(run.options)
     opts["housing"] = theta.structure()
-    opts["sensor"] = None if seat else Sensor(noise_density=theta.noise if noise else None, seed=seed)
+    lines = lines_in_hz(theta.lines, run.operating.shaft_hz) if noise else ()
+    opts["sensor"] = None if seat else Sensor(noise_density=theta.noise if noise else None, seed=seed, lines=lines)
     r = simulate(run.bearing, run.operating, run.defect, progress=progress, **opts)
     return np.asarray(r.housing_acceleration if seat else r.sensor)
 
@@ -289,6 +303,22 @@ def initial_theta(cfg: CalibrationConfig, records: list[Measured]) -> Theta:
     cross = (0.5,) * cfg.n_modes if cfg.cross_axis else ()
     return Theta(tuple(np.asarray(freqs)[order]), tuple(np.asarray(zetas)[order]), (1.0,) * cfg.n_modes,
                  float(np.clip(noise, *BOUNDS["noise"])), 20e-9, (cfg.seat_mass,) * cfg.n_modes, 0.0, cross)
+
+
+def background_lines(cfg: CalibrationConfig, records: list[Measured]) -> tuple:
+    """The rig's background lines (:func:`bearingsim.calibration.lines.measured_lines`, up to the
+    band's upper edge) on its longest healthy record, and every record's ``background``: the
+    lines' PSD at that record's speed and length, as :func:`psd` estimates it (the lines are in
+    the measured PSDs too, so the fit's model adds them, and no mode is fitted to a motor tone)."""
+    from bearingsim.calibration.lines import measured_lines
+    from bearingsim.dynamics.background import background_signal, lines_in_hz
+
+    healthy = max((r for r in records if r.spec.fault == "none"), key=lambda r: r.samples.size)
+    lines = measured_lines(healthy.samples, cfg.fs, f_max=cfg.band[1], shaft_hz=healthy.shaft_hz)
+    for r in records:
+        x = background_signal(lines_in_hz(lines, r.shaft_hz), r.samples.size, cfg.fs, seed=0)
+        r.background = psd(x, cfg.fs)[1]
+    return lines
 
 
 def noise_ceiling(records: list[Measured], band) -> float:
@@ -351,6 +381,7 @@ class _Linearised:
         self.h0 = np.abs(accelerance(self.f, theta0.seat_modes)) ** 2  # what the simulations recorded: the seat
         self.meas_db = [10 * np.log10(r.psd[1][sel]) for r in records]
         self.healthy = [r.spec.fault == "none" for r in records]
+        self.background = [r.background[sel] if np.ndim(r.background) else r.background for r in records]
         self.sims = [tuple(part[sel] for part in s) for s in sims]
 
     def model(self, th: Theta) -> list:
@@ -371,11 +402,11 @@ class _Linearised:
             c2, gc = np.abs(c) ** 2 / self.h0, 2.0 * g * np.conj(c) / self.h0
         rough = (th.roughness / self.theta0.roughness) ** 2
         out = []
-        for (syy, sxx, syx), hl in zip(self.sims, self.healthy):
+        for (syy, sxx, syx), hl, lines in zip(self.sims, self.healthy, self.background):
             p = g2 * syy
             if th.cross:
                 p = p + c2 * sxx + (gc.real * syx.real - gc.imag * syx.imag)
-            out.append(p * (rough if hl else 1.0) + th.noise**2)
+            out.append(p * (rough if hl else 1.0) + th.noise**2 + lines)
         return out
 
     def residuals(self, th: Theta) -> np.ndarray:
@@ -394,6 +425,20 @@ class _PassFit:
     residuals: np.ndarray
 
 
+def mode_overlap(th: Theta) -> np.ndarray:
+    """Per pair of modes, how far their half-power bands overlap [-]:
+    max(0, 1 - |ln f_i - ln f_j| / (zeta_i + zeta_j)), 0 for modes apart.
+
+    A mode's half-power band is f_k (1 +- zeta_k); two modes whose bands overlap are closely
+    spaced and a spectrum cannot tell them apart (Ewins 2000, Sect. 4.3): left free, a fit puts
+    such a pair where one sharp feature is, with large gains of opposite sign whose difference
+    fits it (a +-465 pair at 1085/1090 Hz, a +-250 pair at 3551/3609 Hz: docs/realism.md). The
+    fit pays :data:`OVERLAP_PENALTY_DB` per unit of overlap, which keeps every pair apart."""
+    lf, z = np.log(np.asarray(th.frequencies)), np.asarray(th.zetas)
+    i, j = np.triu_indices(lf.size, 1)
+    return np.clip(1.0 - np.abs(lf[i] - lf[j]) / (z[i] + z[j]), 0.0, None)
+
+
 def _fit_pass(cfg, records, sims, theta0: Theta, signs: bool = False):
     """One linearised fit (module docstring, step 2) around theta0, whose simulations are
     ``sims`` (seat-acceleration PSDs)."""
@@ -403,7 +448,8 @@ def _fit_pass(cfg, records, sims, theta0: Theta, signs: bool = False):
     lin = _Linearised(cfg, records, sims, theta0)
 
     def residuals(v):
-        return lin.residuals(theta0.with_vector(v))
+        th = theta0.with_vector(v)
+        return np.r_[lin.residuals(th), OVERLAP_PENALTY_DB * mode_overlap(th)]
 
     low, high = _bounds(cfg, k, noise_ceiling(records, cfg.band), len(theta0.cross))
 
@@ -427,15 +473,16 @@ def _fit_pass(cfg, records, sims, theta0: Theta, signs: bool = False):
             if trial.cost < sol.cost:
                 sol = trial
     th = theta0.with_vector(sol.x)
-    n, p = sol.fun.size, sol.x.size
-    s2 = float(np.sum(sol.fun**2)) / max(n - p, 1) * SMOOTH_BINS
+    data = sol.fun[: sol.fun.size - k * (k - 1) // 2]  # the spectral residuals, without the penalty's
+    n, p = data.size, sol.x.size
+    s2 = float(np.sum(data**2)) / max(n - p, 1) * SMOOTH_BINS
     try:
         cov = np.linalg.pinv(sol.jac.T @ sol.jac) * s2
         sig = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     except np.linalg.LinAlgError:
         sig = np.full(p, np.nan)
-    return _PassFit(th, dict(zip(th.names(), sig.tolist())), float(np.sqrt(np.mean(sol.fun**2))), float(sol.cost),
-                    sol.fun)
+    return _PassFit(th, dict(zip(th.names(), sig.tolist())), float(np.sqrt(np.mean(data**2))), float(sol.cost),
+                    data)
 
 
 #: Rotating loads the first search tries, as multiples of the static load the bearing carries
@@ -516,6 +563,8 @@ def calibrate(cfg: CalibrationConfig, *, progress: bool = False, workers: int | 
         m.psd = psd(x, cfg.fs)
         records.append(m)
     theta = initial_theta(cfg, records)
+    if cfg.background_lines:
+        theta = dataclasses.replace(theta, lines=background_lines(cfg, records))
     sets = cfg.iterations + 1  # one set of runs per pass and the final one
     if cfg.fit_unbalance:  # at most: the grid, 8 refinements and the sigma steps, then 3 + 5 + 2 per pass
         sets += len(UNBALANCE_GRID) + 10 + 10 * (cfg.iterations - 1)

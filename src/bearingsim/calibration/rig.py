@@ -16,9 +16,13 @@ Layout (written by ``bearingsim calibrate``, read by ``bearingsim simulate --rig
     damping_ratio = 0.041    # [-]
     mass = 0.52              # [kg]
     sensor_gain = 1.0        # [-]
+    [[rig.lines]]            # background lines the sensor adds (dynamics/background.py), if any
+    frequency = 4144.4       # [Hz], or order = 4.0 (a shaft harmonic)
+    rms = 0.40               # [m/s^2]
     [rig.fit]                # what the calibration measured (read by people, not by simulate)
 
-A rig file may be written by hand too: only ``[rig.options]`` and ``[[rig.modes]]`` are read.
+A rig file may be written by hand too: only ``[rig.options]``, ``[[rig.modes]]`` and
+``[[rig.lines]]`` are read.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from bearingsim.dynamics.background import BackgroundLine
 from bearingsim.dynamics.structure import Structure, StructuralMode
 from bearingsim.errors import InputError
 from bearingsim.files.base import read_toml
@@ -40,12 +45,14 @@ RUN_ONLY = ("rpm", "fault", "defect_width", "defect_depth", "defect_angle", "bal
 
 @dataclass(frozen=True)
 class Rig:
-    """A rig: simulate's option values (raw, with units) and the structure's modes."""
+    """A rig: simulate's option values (raw, with units), the structure's modes and the
+    background lines its sensor records (:mod:`bearingsim.dynamics.background`)."""
 
     name: str
     options: dict
     structure: Structure
     fit: dict = field(default_factory=dict)
+    lines: tuple[BackgroundLine, ...] = ()
 
     def __post_init__(self) -> None:
         for key in self.options:
@@ -64,6 +71,8 @@ class Rig:
 
         doc = {"rig": {"name": self.name, "bearingsim_version": __version__, "options": dict(self.options),
                        "modes": [m.to_dict() for m in self.structure.modes]}}
+        if self.lines:
+            doc["rig"]["lines"] = [line.to_dict() for line in self.lines]
         head = "# A rig file (bearingsim.calibration.rig), read by bearingsim simulate --rig.\n"
         if self.fit:
             doc["rig"]["fit"] = _plain(self.fit)
@@ -98,10 +107,14 @@ def read_rig(path) -> Rig:
     if not isinstance(modes, list) or not modes:
         raise InputError("rig.modes", modes, "a list [[rig.modes]] of {frequency, damping_ratio, mass}")
     structure = Structure(tuple(StructuralMode.from_dict(m) for m in modes))
+    lines = rig.get("lines", [])
+    if not isinstance(lines, list):
+        raise InputError("rig.lines", lines, "a list [[rig.lines]] of {frequency or order, rms}")
+    lines = tuple(BackgroundLine.from_dict(d) for d in lines)
     bearing = options.get("bearing")
     if isinstance(bearing, str) and bearing.lower().endswith(".toml") and not Path(bearing).is_absolute():
         options = {**options, "bearing": str(p.parent / bearing)}  # relative to the rig file
-    return Rig(str(rig.get("name", p.stem)), dict(options), structure, dict(rig.get("fit", {})))
+    return Rig(str(rig.get("name", p.stem)), dict(options), structure, dict(rig.get("fit", {})), lines)
 
 
 def write_rig(rig: Rig, path) -> None:

@@ -25,7 +25,10 @@ def rig_of(cfg, cal):
            "seat_mass_kg": cfg.seat_mass, "passes": len(cal.passes),
            "objective_db": cal.passes[-1]["objective_db"] if cal.passes else None,
            "sigma_ln": cal.sigma_ln, "records": cal.records}
-    return Rig(cfg.name, options, th.structure(), fit)
+    if th.lines:
+        fit["background_lines"] = {"count": len(th.lines),
+                                   "rms": math.sqrt(sum(line.rms**2 for line in th.lines))}
+    return Rig(cfg.name, options, th.structure(), fit, th.lines)
 
 
 def report(cfg, cal) -> dict:
@@ -49,6 +52,7 @@ def report(cfg, cal) -> dict:
             "roughness_rms_m": th.roughness, "roughness_rms_rel_sigma": rel("roughness_rms"),
             "unbalance_kg_m": th.unbalance if cfg.fit_unbalance else None,
             "unbalance_rel_sigma": rel("unbalance") if cfg.fit_unbalance else None,
+            "background_lines": [line.to_dict() for line in th.lines],
             "passes": cal.passes, "records": cal.records}
 
 

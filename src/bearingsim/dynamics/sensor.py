@@ -207,6 +207,11 @@ class Sensor:
     gain : float
         Sensitivity error: the recorded signal is gain x the true acceleration (1: a perfect
         calibration); applied before any noise [-].
+    lines : tuple of (float, float)
+        The rig's background lines, (frequency [Hz], rms [m/s^2]) pairs
+        (:mod:`bearingsim.dynamics.background`): added after the gain, with random phases from
+        their own seeded stream, the same whatever the signal; a rig file gives them
+        (``simulate --rig``). Empty for none [-].
     """
 
     natural_frequency: float | None = None
@@ -217,8 +222,16 @@ class Sensor:
     channel: str = "y"
     noise_density: float | None = None
     gain: float = 1.0
+    lines: tuple = ()
 
     def __post_init__(self) -> None:
+        try:
+            lines = tuple((float(f), float(a)) for f, a in self.lines)
+        except (TypeError, ValueError):
+            raise InputError("sensor.lines", self.lines, "(frequency [Hz], rms [m/s^2]) pairs") from None
+        if any(not (math.isfinite(f) and f > 0 and math.isfinite(a) and a >= 0) for f, a in lines):
+            raise InputError("sensor.lines", self.lines, "(frequency > 0 [Hz], rms >= 0 [m/s^2]) pairs")
+        object.__setattr__(self, "lines", lines)
         for name in ("natural_frequency", "fs", "snr_db", "noise_density", "gain"):
             v = getattr(self, name)
             if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)):
@@ -242,7 +255,12 @@ class Sensor:
             raise InputError("sensor.gain", self.gain, "a positive sensitivity factor [-]")
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        d = asdict(self)
+        if not self.lines:  # only when there are some: results (and digests) without stay as they were
+            del d["lines"]
+        else:
+            d["lines"] = [list(line) for line in self.lines]
+        return d
 
     def noise(self, n: int, fs: float) -> np.ndarray:
         """The noise floor this sensor adds to a record of n samples at fs [-, Hz] (zeros
@@ -254,7 +272,7 @@ class Sensor:
     def apply(self, accel, fs: float) -> tuple[np.ndarray, float]:
         """(sensor signal [m/s^2], its sampling rate [Hz]) from the structure's acceleration
         sampled at fs [m/s^2, Hz]: resonator, then resampling, then gain, then the SNR noise,
-        then the noise floor (at the acquisition rate)."""
+        then the noise floor and the background lines (at the acquisition rate)."""
         x = np.asarray(accel, dtype=float)
         if self.natural_frequency is not None:
             if fs < 20 * self.natural_frequency:
@@ -270,4 +288,8 @@ class Sensor:
             x = add_noise(x, self.snr_db, seed=self.seed)
         if self.noise_density is not None:
             x = x + self.noise(x.size, fs_out)
+        if self.lines:
+            from bearingsim.dynamics.background import background_signal
+
+            x = x + background_signal(self.lines, x.size, fs_out, seed=self.seed)
         return x, fs_out

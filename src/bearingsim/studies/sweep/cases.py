@@ -165,13 +165,18 @@ def expand(sweep: Sweep, *, check: bool = True) -> tuple[Case, ...]:
                                   repeat, seed, MappingProxyType(origin)))
     if check:
         for case in cases:
-            build_inputs(case, sweep.config_dir, structure=rig_structure(sweep))
+            build_inputs(case, sweep.config_dir, structure=rig_structure(sweep), lines=rig_lines(sweep))
     return tuple(cases)
 
 
 def rig_structure(sweep: Sweep):
     """The structure every case of a sweep runs on: its rig's modes, or None."""
     return sweep.rig.structure if sweep.rig is not None else None
+
+
+def rig_lines(sweep: Sweep) -> tuple:
+    """The background lines every case's sensor records: its rig's, or none."""
+    return sweep.rig.lines if sweep.rig is not None else ()
 
 
 @dataclass(frozen=True)
@@ -241,7 +246,7 @@ def _reraise(exc: InputError, case: Case, default_key: str | None = None):
     raise InputError(key_path(case, exc.field, default_key), exc.value, exc.allowed) from exc
 
 
-def build_inputs(case: Case, config_dir: str = ".", *, structure=None) -> CaseInputs:
+def build_inputs(case: Case, config_dir: str = ".", *, structure=None, lines=()) -> CaseInputs:
     """Build the bearing, operating point, defect and the keywords of ``simulate`` (solver,
     output, housing, slip, sensor) of one case, with :func:`bearingsim.options.build_run`.
     On a rig (``structure``), the rig's modes carry the outer race, as ``simulate --rig`` does.
@@ -257,6 +262,8 @@ def build_inputs(case: Case, config_dir: str = ".", *, structure=None) -> CaseIn
         Folder against which a relative bearing ``.toml`` path is resolved.
     structure : bearingsim.dynamics.structure.Structure, optional
         A rig's structural modes (``[sweep] rig``), passed to ``simulate`` as ``housing``.
+    lines : tuple of bearingsim.dynamics.background.BackgroundLine
+        A rig's background lines, which the case's sensor records.
     """
     from bearingsim.options import build_run, complete
 
@@ -272,7 +279,9 @@ def build_inputs(case: Case, config_dir: str = ".", *, structure=None) -> CaseIn
         run = build_run(values)
     except InputError as exc:
         _reraise(exc, case)
-    options = dict(run.options)
+    from bearingsim.dynamics.background import with_lines
+
+    options = with_lines(dict(run.options), lines, run.operating.shaft_hz)
     if structure is not None:  # parse_sweep refused housing keys with a rig
         options["housing"] = structure
     # every case of a dataset has the same signals: where the sweep sets `housing`, a case

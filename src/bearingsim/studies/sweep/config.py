@@ -81,14 +81,16 @@ class RigRef:
     sha256 : str
         SHA-256 of the file's bytes (recorded with the dataset).
     digest : str
-        SHA-256 of what the cases run on: the rig's parsed options and its modes (JSON, sorted
-        keys). Part of every case id: a rig with other values or modes gives new cases, while
+        SHA-256 of what the cases run on: the rig's parsed options, its modes and its background
+        lines if it has any (JSON, sorted keys). Part of every case id: a rig with other values or modes gives new cases, while
         comments, ``[rig.fit]`` or the spelling of a value do not.
     options : mapping
         The rig's simulate options, parsed as sweep values (canonical keys; SI, rev/min for rpm):
         the lowest layer of every case, under ``[base]``, ``[vary]`` and ``[sample]``.
     structure : bearingsim.dynamics.structure.Structure
         The rig's structural modes, passed to ``simulate`` as ``housing=``.
+    lines : tuple of bearingsim.dynamics.background.BackgroundLine
+        The rig's background lines, which every case's sensor records.
     """
 
     path: str
@@ -99,6 +101,7 @@ class RigRef:
     options: Mapping[str, Any]
     structure: Any
     digest: str = ""
+    lines: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -222,9 +225,11 @@ def load_rig(value, config_dir: str) -> RigRef:
     if isinstance(bearing, str) and bearing.lower().endswith(".toml"):
         options["bearing"] = os.path.relpath(Path(bearing).resolve(), Path(config_dir).resolve())
     model = {"options": options, "modes": [m.to_dict() for m in rig.structure.modes]}
+    if rig.lines:  # only when there are some: the case ids of rigs without stay as they were
+        model["lines"] = [line.to_dict() for line in rig.lines]
     digest = hashlib.sha256(json.dumps(model, sort_keys=True).encode()).hexdigest()
     return RigRef(ref.path, ref.file, ref.name, ref.text, ref.sha256, MappingProxyType(options), ref.structure,
-                  digest)
+                  digest, rig.lines)
 
 
 def _plain(obj):
