@@ -155,6 +155,9 @@ _PARTS = {
     "sensor": ("sawalhi2008simulating", "rao2011mechanical"),
     # the acquisition noise floor in absolute units (sensor.noise_floor: one-sided density)
     "sensor-noise": ("bendat2010random",),
+    # the rig's background lines, measured on its healthy record (dynamics/background.py,
+    # calibration/lines.py: shaft harmonics, Welch ordinates' distribution)
+    "sensor-lines": ("randall2011vibration", "welch1967use", "bendat2010random"),
     # the bearing-to-sensor path of structural modes or a measured FRF (dynamics/transfer.py)
     "transfer-path": ("ewins2000modal",),
     # several structural modes carrying the outer race, two-way coupled (dynamics/structure.py)

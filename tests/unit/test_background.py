@@ -53,9 +53,14 @@ def test_measured_lines_find_the_tones_their_rms_and_the_shaft_order(seed):
     assert lines[1].order is None and lines[2].frequency == pytest.approx(4144.4, abs=0.1)
 
 
+def test_a_record_too_short_for_the_line_search_is_refused():
+    with pytest.raises(InputError, match="healthy record.*long enough"):
+        measured_lines(np.ones(600), FS, f_max=5000.0, shaft_hz=SHAFT)
+
+
 def test_measured_lines_on_noise_alone_are_rare():
-    # p = 0.01 per record by the chi-squared threshold; measured 2-3 p (lines.py): 100 records
-    # of 4 s give 1-3 expected, and 8 would be a rate 8 times p
+    # p = 0.01 per record by the chi-squared threshold; measured 1-2 p (lines.py): 100 records
+    # of 4 s give 1-2 expected, and 8 would be a rate 8 times p
     found = sum(len(measured_lines(np.random.default_rng(1000 + s).standard_normal(int(4 * FS)), FS,
                                    f_max=5000.0, shaft_hz=SHAFT)) for s in range(100))
     assert found <= 8

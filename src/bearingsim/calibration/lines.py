@@ -13,17 +13,17 @@ own scatter does not explain.
   mean level S.
 - Threshold: a bin is a line's when its ordinate exceeds S chi2.ppf(1 - p / N, nu) / nu, p the
   false-alarm probability of the whole search (Bonferroni over its N bins). No level is chosen
-  on a record. Measured on white noise the rate is 2-3 p (7 and 8 lines in 300 records of 10 s
+  on a record. Measured on white noise the rate is 1-2 p (6 and 3 lines in 300 records of 10 s
   and 4 s at p = 0.01): the chi-squared of matched moments understates the far tail of
   overlapped Welch ordinates, and the floor is itself estimated. A false line is one at the
   floor's level, a few per cent of it in power.
 - Each local maximum above it is a line, strongest first, if it also stands that high above its
   base: S, or the median of the spectrum just outside its main lobe (:data:`SIDE_BINS` on each
   side) where that is higher. A resonance's hump is then not a line (the structure makes it), a
-  tone on top of one is. Its
-  power is the excess over the base summed over the Hann window's main lobe (2 bins each side,
-  where a sinusoid between bins has its power; density scaling: the PSD's integral is the
-  variance), bins a stronger line took left out, at the power-weighted frequency.
+  tone on top of one is. Its power is the excess over the base summed over the Hann window's
+  main lobe (2 bins each side, where a sinusoid between bins has its power; density scaling:
+  the PSD's integral is the variance), bins a stronger line took left out, at the
+  power-weighted frequency.
 - A line within one bin of a whole multiple k <= :data:`MAX_SHAFT_ORDER` of the shaft speed is
   the shaft's (stored as an order, so that it moves with the speed: unbalance, misalignment and
   looseness show as 1x to about 10x; Randall, *Vibration-based Condition Monitoring*, 2011,
@@ -36,8 +36,10 @@ from __future__ import annotations
 import numpy as np
 
 from bearingsim.dynamics.background import BackgroundLine
+from bearingsim.errors import InputError
 
-#: Welch resolution of the line search [Hz].
+#: Welch resolution of the line search [Hz], for a record of at least 8 segments of it (4.5 s at
+#: 50 % overlap); a shorter record gets coarser bins.
 RESOLUTION_HZ = 1.0
 #: Running-median width of the floor [bins]: 101 Hz, several line spacings of the motor's tones.
 FLOOR_BINS = 101
@@ -68,6 +70,10 @@ def measured_lines(x, fs: float, *, f_max: float, shaft_hz: float,
     f, s, df = p.freq, p.density, p.resolution
     level = noise_floor(s, FLOOR_BINS) / (scipy.stats.chi2.ppf(0.5, nu) / nu)
     band = np.flatnonzero((f >= 2 * df) & (f <= f_max))
+    if band.size < FLOOR_BINS:
+        raise InputError("healthy record", f"{x.size} samples at {fs:g} Hz",
+                         f"a record long enough for {FLOOR_BINS} spectrum bins below {f_max:g} Hz "
+                         f"(at least {8 * FLOOR_BINS / f_max:.2g} s) to measure the background lines on")
     t = scipy.stats.chi2.ppf(1.0 - false_alarm / band.size, nu) / nu
     inside = np.zeros(f.size, dtype=bool)
     inside[band] = True

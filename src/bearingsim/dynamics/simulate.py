@@ -329,6 +329,8 @@ def model_parts(system: BearingSystem, solver: Solver, sensor=None, path=None) -
         parts.append("sensor")
         if getattr(sensor, "noise_density", None):
             parts.append("sensor-noise")
+        if getattr(sensor, "lines", ()):
+            parts.append("sensor-lines")
     if solver.method == "dopri5":
         parts.append("solver-dopri5")
     return tuple(dict.fromkeys(parts))
