@@ -71,12 +71,22 @@ def test_a_synthetic_rig_is_recovered(synthetic):
 def test_the_noise_floor_does_not_depend_on_the_fault_label(synthetic):
     # the rig adds one white floor, in absolute units, whatever the condition: the difference
     # between a run with and without noise is the same array for a healthy and a faulty record
+    from bearingsim.dynamics.background import BackgroundLine
+
     cfg, _ = synthetic
-    noise = []
+    noise, background = [], []
+    with_lines = dataclasses.replace(TRUE, lines=(BackgroundLine(0.3, frequency=1500.0),
+                                                  BackgroundLine(0.1, order=2.0)))
     for spec in cfg.records:
         v = record_values(cfg, spec, 1797 / 60)
-        noise.append(simulate_record(v, TRUE, noise=True) - simulate_record(v, TRUE))
+        bare = simulate_record(v, TRUE)
+        noise.append(simulate_record(v, TRUE, noise=True) - bare)
+        background.append(simulate_record(v, with_lines, noise=True) - bare)  # the floor and the rig's lines
     np.testing.assert_allclose(noise[0], noise[1], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(background[0], background[1], rtol=0, atol=1e-12)
+    # two sinusoids: the rms of their sum is hypot(0.3, 0.1), to the 0.4 s window's part period of
+    # the 2x line (24 periods: below 1 %)
+    assert np.std(background[0] - noise[0]) == pytest.approx(math.hypot(0.3, 0.1), rel=0.02)
     # its density is the rig's: Welch mean level n^2 within its statistical spread (4 sd)
     import scipy.signal
 
