@@ -21,8 +21,9 @@ family's squared-envelope harmonics 1-3, dB re 1 (m/s^2)^2).
     channel. That channel is NOT a clean healthy reference: it carries the fan-end fault's
     vibration (its rms is ~5 dB above 97's; bench/measured_signatures.py).
 (c) Label independence: the fan-end rig at 1797 rpm for every fault label; the noise part of
-    each simulated record (simulated with minus without the noise floor) is the same samples
-    whatever the label, and a healthy run's rms is set against its noise-only part.
+    each simulated record (simulated with minus without the noise floor) and its background part
+    (minus neither the floor nor the rig's background lines) are the same samples whatever the
+    label, and a healthy run's rms is set against its noise-only part.
 
 Envelope levels of a 0.5 s simulation and a 10 s record are not read at the same resolution
 (2 Hz against 0.1 Hz bins): a line smeared by speed drift loses level in the finer bins. The
@@ -33,7 +34,7 @@ compare_record's own number.
     python bench/realism_holdout.py [--quick] [--json FILE]
 
 Needs ../shared/data (relative to the repository root; BEARINGSIM_DATA overrides); prints a skip
-line and exits 0 if it is absent. About 4 minutes on 2 cores (--jobs 2, the default; --quick: about 2).
+line and exits 0 if it is absent. About 8 minutes on 2 cores (--jobs 2, the default; --quick: about 4).
 """
 
 from __future__ import annotations
