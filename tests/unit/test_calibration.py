@@ -220,9 +220,11 @@ def test_a_rigs_background_lines_are_measured_and_the_modes_still_recovered(tmp_
     # 0.4 s at 20 Hz bins: the floor's scatter under a line moves its rms by a few per cent
     assert [line.rms for line in found] == pytest.approx([0.1, 0.3], rel=0.15)
     order = np.argsort(th.frequencies)
-    # the tolerances of test_a_synthetic_rig_is_recovered
+    # measured: frequencies within 0.08 %, damping 2 % and 7 % (the healthy record's own lines,
+    # taken into the background, bias it), gains 1 %, noise floor 0.6 %, lines' rms 0.6 %, the
+    # records' rms 0.4 dB; the tolerances of test_a_synthetic_rig_is_recovered, damping's doubled
     np.testing.assert_allclose(np.asarray(th.frequencies)[order], TRUE.frequencies, rtol=0.005)
-    np.testing.assert_allclose(np.asarray(th.zetas)[order], TRUE.zetas, rtol=0.1)
+    np.testing.assert_allclose(np.asarray(th.zetas)[order], TRUE.zetas, rtol=0.2)
     np.testing.assert_allclose(np.asarray(th.gains)[order], TRUE.gains, rtol=0.1)
     assert th.noise == pytest.approx(TRUE.noise, rel=0.1)
     for rec in cal.records:
