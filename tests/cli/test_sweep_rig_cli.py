@@ -130,3 +130,11 @@ def test_example_sim2real_is_balanced_and_label_independent(cli):
     sets = {label: sorted(tuple(row[k] for k in nuisance) for row in v) for label, v in by_label.items()}
     assert all(s == sets["healthy"] for s in sets.values())
     assert not Path("unused.zarr").exists()
+
+
+def test_simulate_on_a_rig_says_it_adds_the_rigs_lines(cli, tmp_path):
+    (tmp_path / "rig.toml").write_text(RIG)
+    r = cli("simulate", "--rig", tmp_path / "rig.toml", "--rpm", "1750", "--duration", "0.35 s", "--discard", "0.3 s",
+            "--oversample", "1")
+    assert r.code == 0, r.err
+    assert "background lines (the rig's): 2, 0.0539 m/s^2 rms together" in r.out  # hypot(0.05, 0.02)

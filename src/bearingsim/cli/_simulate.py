@@ -205,6 +205,9 @@ def simulate_cmd(**kw) -> None:
         sn = s["sensor"]
         typer.echo(f"  sensor: resonance {sn['natural_frequency']} Hz, {sn['n_samples']} samples at {sn['fs_hz']:g} Hz, "
                    f"snr {sn['snr_db']} dB, rms {sn['rms']:.4g} m/s^2")
+        if sn.get("lines"):
+            total = math.sqrt(sum(rms**2 for _, rms in sn["lines"]))
+            typer.echo(f"  background lines (the rig's): {len(sn['lines'])}, {total:.3g} m/s^2 rms together")
     sv = s["solver"]
     typer.echo(f"  solver {sv['method']}: {sv['steps']} steps, {sv['rejected']} rejected, "
                f"{sv['rhs_evaluations']} rhs evaluations, {sv['wall_seconds']:.3g} s")
