@@ -1,10 +1,11 @@
 """The rig's background: lines the accelerometer records that no bearing model makes.
 
-A measured healthy record of a test rig is mostly lines: on CWRU's record 97, 88 % of the power
-below 5 kHz (both channels) lies in narrow lines 10 dB or more above the local floor of a 1 Hz
-spectrum, chiefly the motor's electromagnetic tones near 4.0-4.4 kHz (120 Hz apart: twice the
-60 Hz mains), mains harmonics and the shaft's own harmonics (unbalance, misalignment; issue 13:
-"the shaft's own unbalance and misalignment lines"). They come from the motor, the coupling and
+A measured healthy record of a test rig is mostly lines: on CWRU's record 97, 89-90 % of the
+power below 5 kHz (both channels) lies in the narrow lines of a 1 Hz spectrum that
+:func:`bearingsim.calibration.lines.measured_lines` finds, chiefly the motor's electromagnetic
+tones near 4.0-4.4 kHz (120 Hz apart: twice the 60 Hz mains), mains harmonics and the shaft's
+own harmonics (unbalance, misalignment; issue 13: "the shaft's own unbalance and misalignment
+lines"). They come from the motor, the coupling and
 the other bearing, not from the bearing under test, so they do not depend on its fault, and a
 simulation that lacks them is quieter than any record of the rig (the healthy level and every
 quiet fault: an outer-race pit outside the load zone).
