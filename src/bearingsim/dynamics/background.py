@@ -5,10 +5,10 @@ power below 5 kHz (both channels) lies in the narrow lines of a 1 Hz spectrum th
 :func:`bearingsim.calibration.lines.measured_lines` finds, chiefly the motor's electromagnetic
 tones near 4.0-4.4 kHz (120 Hz apart: twice the 60 Hz mains), mains harmonics and the shaft's
 own harmonics (unbalance, misalignment; issue 13: "the shaft's own unbalance and misalignment
-lines"). They come from the motor, the coupling and
-the other bearing, not from the bearing under test, so they do not depend on its fault, and a
-simulation that lacks them is quieter than any record of the rig (the healthy level and every
-quiet fault: an outer-race pit outside the load zone).
+lines"). They come from the motor, the coupling and the other bearing, not from the bearing under
+test, so they do not depend on its fault, and a simulation that lacks them is quieter than any
+record of the rig (the healthy level and every quiet fault: an outer-race pit outside the load
+zone).
 
 A :class:`BackgroundLine` is one such line, at a fixed frequency [Hz] (the motor's tones, the
 mains) or at a fixed shaft order (the shaft's harmonics), with its rms [m/s^2]. The sensor adds
