@@ -282,7 +282,7 @@ def part_c(a: dict) -> dict:
     shaft = 1797.0 / 60.0
     runs = {"none": {}, "outer": {"defect_angle": "-90 deg"}, "inner": {}, "ball": {}}
     rows = []
-    noise_ref = None
+    noise_ref = background_ref = None
     print(f"\n(c) label independence: fan-end rig at 1797 rpm, 0.007 in; noise floor {theta.noise:.3g} m/s^2/sqrt(Hz) "
           f"(one number of the rig)")
     print("  label   rms with noise  rms without  rms(noise part)  noise part == noise_floor(n, fs, density, seed 0)")
@@ -299,7 +299,7 @@ def part_c(a: dict) -> dict:
         ref = noise_floor(part.size, cfg.fs, theta.noise, seed=0)
         same = bool(np.allclose(part, ref, rtol=0, atol=1e-12 * max(1.0, float(np.abs(with_n).max()))))
         noise_ref = part if noise_ref is None else noise_ref
-        background_ref = background if fault == "none" else background_ref
+        background_ref = background if background_ref is None else background_ref
         rows.append({"fault": fault, "rms_with_noise": float(np.std(with_n)), "rms_without_noise": float(np.std(without)),
                      "rms_noise_part": float(np.std(part)), "noise_part_is_noise_floor": same,
                      "noise_part_same_as_healthy": bool(np.allclose(part, noise_ref, atol=1e-12)),

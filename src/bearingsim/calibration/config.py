@@ -112,6 +112,14 @@ def _table(data, key: str, where: str) -> dict:
     return t
 
 
+def _switch(c: dict, key: str) -> bool:
+    """An on/off setting of [calibrate] (default off); InputError unless true or false."""
+    value = c.get(key, False)
+    if not isinstance(value, bool):
+        raise InputError(f"calibrate.{key}", value, "true or false")
+    return value
+
+
 def read_config(path) -> CalibrationConfig:
     """The calibration config at ``path`` (module docstring); one-line InputErrors."""
     p = Path(path)
@@ -146,15 +154,8 @@ def read_config(path) -> CalibrationConfig:
                         high=duration, strict=False)
     if discard >= duration:
         raise InputError("calibrate.discard", c.get("discard"), f"a time below the duration ({duration:g} s)")
-    fit_unbalance = c.get("fit-unbalance", False)
-    if not isinstance(fit_unbalance, bool):
-        raise InputError("calibrate.fit-unbalance", fit_unbalance, "true or false")
-    cross_axis = c.get("cross-axis", False)
-    if not isinstance(cross_axis, bool):
-        raise InputError("calibrate.cross-axis", cross_axis, "true or false")
-    background_lines = c.get("background-lines", False)
-    if not isinstance(background_lines, bool):
-        raise InputError("calibrate.background-lines", background_lines, "true or false")
+    fit_unbalance, cross_axis, background_lines = (_switch(c, key) for key in
+                                                   ("fit-unbalance", "cross-axis", "background-lines"))
     rig = _table(c, "rig", "calibrate.")
     for key, value in rig.items():
         name = canonical(key)

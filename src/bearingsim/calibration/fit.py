@@ -107,7 +107,7 @@ class Measured:
     shaft_hz: float
     values: dict
     psd: np.ndarray = field(repr=False, default=None)
-    background: np.ndarray | float = field(repr=False, default=0.0)  # the rig's lines' PSD, as psd() gives it
+    background: np.ndarray | None = field(repr=False, default=None)  # the rig's lines' PSD (lines_psd), if measured
 
 
 def load_record(spec: RecordSpec, fs: float):
@@ -214,11 +214,6 @@ class Theta:
         return list(zip(self.frequencies, self.zetas, self.masses, self.gains))
 
     @property
-    def cross_modes(self) -> list[tuple]:
-        """(f_k, zeta_k, m_k, h_k) per mode: the sensor's reading across its axis (empty: none)."""
-        return list(zip(self.frequencies, self.zetas, self.masses, self.cross))
-
-    @property
     def seat_modes(self) -> list[tuple]:
         """The same modes read at the seat (g = 1)."""
         return [(f, z, m, 1.0) for f, z, m, _ in self.modes]
@@ -307,18 +302,20 @@ def initial_theta(cfg: CalibrationConfig, records: list[Measured]) -> Theta:
 
 def background_lines(cfg: CalibrationConfig, records: list[Measured]) -> tuple:
     """The rig's background lines (:func:`bearingsim.calibration.lines.measured_lines`, up to the
-    band's upper edge) on its longest healthy record, and every record's ``background``: the
-    lines' PSD at that record's speed and length, as :func:`psd` estimates it (the lines are in
-    the measured PSDs too, so the fit's model adds them, and no mode is fitted to a motor tone)."""
+    band's upper edge) on its longest healthy record."""
     from bearingsim.calibration.lines import measured_lines
-    from bearingsim.dynamics.background import background_signal, lines_in_hz
 
     healthy = max((r for r in records if r.spec.fault == "none"), key=lambda r: r.samples.size)
-    lines = measured_lines(healthy.samples, cfg.fs, f_max=cfg.band[1], shaft_hz=healthy.shaft_hz)
-    for r in records:
-        x = background_signal(lines_in_hz(lines, r.shaft_hz), r.samples.size, cfg.fs, seed=0)
-        r.background = psd(x, cfg.fs)[1]
-    return lines
+    return measured_lines(healthy.samples, cfg.fs, f_max=cfg.band[1], shaft_hz=healthy.shaft_hz)
+
+
+def lines_psd(lines, record: Measured, fs: float) -> np.ndarray:
+    """The background lines' PSD at a record's speed and length, as :func:`psd` estimates it:
+    the lines are in the measured PSDs too, so the fit's model adds them, and no mode is fitted
+    to a motor tone."""
+    from bearingsim.dynamics.background import background_signal, lines_in_hz
+
+    return psd(background_signal(lines_in_hz(lines, record.shaft_hz), record.samples.size, fs, seed=0), fs)[1]
 
 
 def noise_ceiling(records: list[Measured], band) -> float:
@@ -381,7 +378,7 @@ class _Linearised:
         self.h0 = np.abs(accelerance(self.f, theta0.seat_modes)) ** 2  # what the simulations recorded: the seat
         self.meas_db = [10 * np.log10(r.psd[1][sel]) for r in records]
         self.healthy = [r.spec.fault == "none" for r in records]
-        self.background = [r.background[sel] if np.ndim(r.background) else r.background for r in records]
+        self.background = [0.0 if r.background is None else r.background[sel] for r in records]
         self.sims = [tuple(part[sel] for part in s) for s in sims]
 
     def model(self, th: Theta) -> list:
@@ -565,6 +562,8 @@ def calibrate(cfg: CalibrationConfig, *, progress: bool = False, workers: int | 
     theta = initial_theta(cfg, records)
     if cfg.background_lines:
         theta = dataclasses.replace(theta, lines=background_lines(cfg, records))
+        for r in records:
+            r.background = lines_psd(theta.lines, r, cfg.fs)
     sets = cfg.iterations + 1  # one set of runs per pass and the final one
     if cfg.fit_unbalance:  # at most: the grid, 8 refinements and the sigma steps, then 3 + 5 + 2 per pass
         sets += len(UNBALANCE_GRID) + 10 + 10 * (cfg.iterations - 1)
@@ -638,7 +637,11 @@ def _passes(cfg, records, theta, simulate_all):
 
 
 def _theta_dict(th: Theta) -> dict:
-    return {"modes": [{"frequency": f, "damping_ratio": z, "mass": m, "sensor_gain": g} for f, z, m, g in th.modes],
+    """A pass's theta as the report gives it (a mode's cross gain only when fitted)."""
+    modes = [{"frequency": f, "damping_ratio": z, "mass": m, "sensor_gain": g} for f, z, m, g in th.modes]
+    for mode, h in zip(modes, th.cross):
+        mode["cross_gain"] = h
+    return {"modes": modes,
             "noise_density": th.noise, "roughness_rms": th.roughness, "unbalance_kg_m": th.unbalance}
 
 

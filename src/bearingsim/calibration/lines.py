@@ -68,7 +68,8 @@ def measured_lines(x, fs: float, *, f_max: float, shaft_hz: float,
     p = welch_psd(x, fs, nperseg=nper)
     _, nu = welch_dof(x.size, p.nperseg, p.nperseg // 2, p.window)
     f, s, df = p.freq, p.density, p.resolution
-    level = noise_floor(s, FLOOR_BINS) / (scipy.stats.chi2.ppf(0.5, nu) / nu)
+    median = scipy.stats.chi2.ppf(0.5, nu) / nu  # of chi^2_nu / nu: a median of ordinates over it is S
+    level = noise_floor(s, FLOOR_BINS) / median
     band = np.flatnonzero((f >= 2 * df) & (f <= f_max))
     if band.size < FLOOR_BINS:
         raise InputError("healthy record", f"{x.size} samples at {fs:g} Hz",
@@ -88,7 +89,7 @@ def measured_lines(x, fs: float, *, f_max: float, shaft_hz: float,
     for i in np.flatnonzero(peak):
         near = np.r_[s[max(i - hi_edge, 0):max(i - lo_edge + 1, 0)], s[i + lo_edge:i + hi_edge + 1]]
         if near.size:
-            base[i] = max(level[i], float(np.median(near)) / (scipy.stats.chi2.ppf(0.5, nu) / nu))
+            base[i] = max(level[i], float(np.median(near)) / median)
     peak &= s > t * base
     claimed = np.zeros(f.size, dtype=bool)
     out = []
