@@ -67,6 +67,49 @@ def test_cwru_nan_names_the_key(tmp_path):
     assert "index 17" in str(e.value)
 
 
+def _two_records(path, first=98, second=99):
+    """A file like CWRU's 99.mat, which also stores record 98's channels and speed (first in the file)."""
+    rng = np.random.default_rng(2)
+    a, b = rng.normal(size=(1000, 1)), rng.normal(size=(1200, 1))
+    scipy.io.savemat(path, {f"X{first:03d}_DE_time": a, f"X{first:03d}_FE_time": a,
+                            f"X{first:03d}RPM": np.array([[1772]]),
+                            f"X{second:03d}_DE_time": b, f"X{second:03d}_FE_time": b,
+                            f"X{second:03d}RPM": np.array([[1750]])})
+    return a[:, 0], b[:, 0]
+
+
+def test_cwru_file_with_two_records_reads_the_one_it_is_named_after_with_its_own_speed(tmp_path):
+    p = tmp_path / "99.mat"
+    a, b = _two_records(p)
+    s = read_signal(p, fs=FS, channel="FE")
+    np.testing.assert_array_equal(s.samples, b)
+    assert s.shaft_hz == pytest.approx(1750 / 60)  # not record 98's 1772 rpm
+    assert s.metadata["record"] == 99 and s.metadata["other_records"] == [98]
+    # the other record by its full key, with its own speed
+    s98 = read_signal(p, fs=FS, channel="X098_DE_time")
+    np.testing.assert_array_equal(s98.samples, a)
+    assert s98.shaft_hz == pytest.approx(1772 / 60) and s98.channel == "DE"
+
+
+def test_cwru_file_with_two_records_and_a_neutral_name_is_refused(tmp_path):
+    p = tmp_path / "normal.mat"
+    _two_records(p)
+    with pytest.raises(InputError, match="channel") as e:
+        read_signal(p, fs=FS)
+    assert "X098_DE_time" in str(e.value) and "98, 99" in str(e.value)
+    with pytest.raises(InputError, match="X098_DE_time"):
+        read_signal(p, fs=FS, channel="X097_DE_time")  # not in the file: the error lists what is
+
+
+def test_cwru_record_without_its_own_speed_takes_no_other_records(tmp_path):
+    p = tmp_path / "99.mat"
+    rng = np.random.default_rng(3)
+    scipy.io.savemat(p, {"X098_DE_time": rng.normal(size=(500, 1)), "X098RPM": np.array([[1772]]),
+                         "X099_DE_time": rng.normal(size=(500, 1))})
+    s = read_signal(p, fs=FS)
+    assert s.metadata["record"] == 99 and s.shaft_hz is None
+
+
 def test_cwru_truncated(tmp_path):
     p = tmp_path / "130.mat"
     _cwru(p)
@@ -316,3 +359,13 @@ def test_netcdf_in_the_simulators_layout(tmp_path):
     assert s.channel == "acceleration_y" and s.units == "m/s^2" and s.fs == pytest.approx(10_000.0)
     assert s.metadata["attrs"]["bearing"]["n_balls"] == 10
     assert s.metadata["attrs"]["bearing_key"] == "skf-7202-bep"
+
+
+def test_the_diagnosis_header_says_which_record_of_a_two_record_file_was_read(tmp_path):
+    from bearingsim.cli._analysis import _channel_note
+
+    p = tmp_path / "99.mat"
+    _two_records(p)
+    note = _channel_note(read_signal(p, fs=FS))
+    assert "record 99" in note and "also holds record 98" in note and "X098_DE_time" in note
+    assert "record 98 (the file also holds record 99" in _channel_note(read_signal(p, fs=FS, channel="X098_DE"))

@@ -244,6 +244,9 @@ def _channel_note(sig) -> str:
     """Which channel was read, and that it was the default."""
     if sig.metadata.get("column_default") or sig.metadata.get("variable_default"):
         return f"channel {sig.channel} (the default; choose another with --channel)"
+    if others := sig.metadata.get("other_records"):  # a CWRU file holding several records
+        return (f"channel {sig.channel} of record {sig.metadata['record']} (the file also holds record "
+                f"{', '.join(map(str, others))}; choose one with --channel X{others[0]:03d}_{sig.channel}_time)")
     return f"channel {sig.channel}"
 
 

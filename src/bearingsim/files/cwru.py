@@ -27,34 +27,70 @@ def is_cwru(contents: dict[str, Any]) -> bool:
     return any(_KEY.match(k) for k in contents)
 
 
+def _records(contents: dict[str, Any]) -> dict[int, dict]:
+    """The records a file holds: {number: {"DE": key, ..., "rpm": key or None}}."""
+    out: dict[int, dict] = {}
+    for k in contents:
+        if m := _KEY.match(k):
+            out.setdefault(int(m.group(1)), {"rpm": None})[m.group(2)] = k
+    for k in contents:
+        if (m := _RPM.match(k)) and int(m.group(1)) in out:
+            out[int(m.group(1))]["rpm"] = k
+    return out
+
+
+def _choose_record(records: dict[int, dict], path: Path, channel: str) -> tuple[int, str]:
+    """The record to read and the channel within it.
+
+    Some CWRU files hold two records (99.mat also stores record 98's channels and speed), so the
+    record is chosen, never taken from whichever key comes first: the one the channel names
+    (``X099_DE_time``), else the only one, else the one the file is named after; else an error.
+    """
+    if m := re.fullmatch(r"X?(\d+)_(DE|FE|BA)(_time)?", channel, re.IGNORECASE):
+        number, ch = int(m.group(1)), m.group(2).upper()
+        if number not in records:
+            raise InputError("channel", channel, "a channel of a record in the file: "
+                             + ", ".join(f"X{n:03d}_{c}_time" for n in records for c in CHANNELS
+                                         if c in records[n]))
+        return number, ch
+    ch = channel.upper()
+    if len(records) == 1:
+        return next(iter(records)), ch
+    named = int(path.stem) if path.stem.isdigit() else None
+    if named in records:
+        return named, ch
+    raise InputError("channel", channel, f"a full key such as X{min(records):03d}_{ch}_time: {path.name} holds "
+                     f"records {', '.join(str(n) for n in sorted(records))} and its name names none of them")
+
+
 def from_mat_dict(contents: dict[str, Any], path: Path, *, fs=None, channel: str | None = None) -> Signal:
     """Build a :class:`Signal` from a CWRU .mat dictionary (see :func:`read_cwru`)."""
-    keys = {m.group(2): (k, m.group(1)) for k in contents if (m := _KEY.match(k))}
-    if channel is None:
-        channel = "DE"
-    ch = str(channel).upper()
-    if ch not in keys:
-        raise InputError("channel", channel, "one of " + ", ".join(c for c in CHANNELS if c in keys)
-                         + f" (channels in {path.name})")
+    records = _records(contents)
+    number, ch = _choose_record(records, path, "DE" if channel is None else str(channel))
+    rec = records[number]
+    if ch not in rec:
+        raise InputError("channel", channel, "one of " + ", ".join(c for c in CHANNELS if c in rec)
+                         + (f" (channels in {path.name})" if len(records) == 1
+                            else f" (channels of record {number} in {path.name})"))
     if fs is None:
         raise InputError("fs", None, "the sampling rate, required for CWRU files (they do not store it): "
                          "12000 for the 12k drive-end records, 48000 for the normal baseline and 48k records")
     fs_hz = check_fs(fs)
-    key, record = keys[ch]
+    key = rec[ch]
     x = check_samples(contents[key], key)
-    shaft_hz = None
-    rpm_keys = [k for k in contents if _RPM.match(k)]
-    rpm = None
-    if rpm_keys:
+    shaft_hz = rpm = None
+    if rec["rpm"] is not None:  # only this record's own speed: another record's would be wrong
         try:
-            rpm = float(np.asarray(contents[rpm_keys[0]], dtype=float).reshape(-1)[0])
+            rpm = float(np.asarray(contents[rec["rpm"]], dtype=float).reshape(-1)[0])
         except (TypeError, ValueError, IndexError) as exc:
-            raise InputError(rpm_keys[0], contents[rpm_keys[0]], "a shaft speed in rpm") from exc
+            raise InputError(rec["rpm"], contents[rec["rpm"]], "a shaft speed in rpm") from exc
         if not (np.isfinite(rpm) and rpm > 0):
-            raise InputError(rpm_keys[0], rpm, "a positive shaft speed in rpm")
+            raise InputError(rec["rpm"], rpm, "a positive shaft speed in rpm")
         shaft_hz = rpm / 60.0
-    meta = {"format": "cwru", "record": int(record), "key": key, "rpm": rpm,
-            "channels": sorted(keys), "units_note": "CWRU does not state units; g assumed"}
+    meta = {"format": "cwru", "record": number, "key": key, "rpm": rpm,
+            "channels": sorted(c for c in CHANNELS if c in rec),
+            "other_records": sorted(n for n in records if n != number),
+            "units_note": "CWRU does not state units; g assumed"}
     return Signal(samples=x, fs=fs_hz, units="g", channel=ch, shaft_hz=shaft_hz, metadata=meta,
                   source=str(path))
 
@@ -69,7 +105,8 @@ def read_cwru(path, *, fs, channel: str = "DE") -> Signal:
     fs : float or str
         Sampling rate [Hz] (required: CWRU files do not store it).
     channel : str
-        ``"DE"``, ``"FE"`` or ``"BA"``.
+        ``"DE"``, ``"FE"`` or ``"BA"``; or a full key (``X099_DE_time``) in a file holding
+        several records.
 
     Returns
     -------
