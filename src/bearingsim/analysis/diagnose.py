@@ -26,7 +26,12 @@ One method for every record, no per-record or per-data-set thresholds (docs/anal
    presence margin, C the excess of the strongest source present that the fault does not
    explain (shaft harmonics belong to an inner-race fault, which the shaft turns through the
    load zone; the cage's lines to a ball fault). 0.5 at the margin or against an equal rival.
-   Of ``none``: 1 - the largest fraction of the margin any fault of the bearing reached.
+   Of ``none``: 1 - the largest fraction of the margin any fault of the bearing reached, and at
+   most 0.5 when the AR residual is impulsive (its kurtogram band's spectral kurtosis at least
+   :data:`~bearingsim.analysis.kurtogram.IMPULSIVE_KURTOSIS`): impacts without a fault comb neither
+   confirm nor exclude a fault (a rolling element's defect strikes a race only when it faces it,
+   and the ball's spin axis wanders, so its impacts need not be periodic; electrical spikes and
+   looseness are impulsive too), and the reasons say so.
 """
 
 from __future__ import annotations
@@ -44,7 +49,7 @@ from bearingsim.bearing.geometry import BallBearing
 from bearingsim.bearing.kinematics import CharacteristicFrequencies, characteristic_frequencies
 from bearingsim.analysis.peaks import PeakReport, label_peaks
 from bearingsim.analysis.envelope import EnvelopeSpectrum, default_min_bandwidth, envelope_spectrum
-from bearingsim.analysis.kurtogram import KurtogramBand
+from bearingsim.analysis.kurtogram import IMPULSIVE_KURTOSIS, KurtogramBand
 from bearingsim.analysis.prewhiten import ar_residual, cepstrum_prewhiten
 from bearingsim.analysis.spectrum import _check_signal, amplitude_spectrum
 from bearingsim.analysis.speed import SpeedEstimate, estimate_shaft_speed, estimate_shaft_speed_blind
@@ -206,6 +211,8 @@ class Diagnosis:
         The shaft line was found at the speed used: fs and speed are consistent.
     other_bearings : dict
         Per other bearing, its fault sources present in any route ({name: [(fault, route, excess)]}).
+    impulsive : bool
+        The AR residual's kurtogram band is impulsive (module docstring, step 5).
     """
 
     diagnosis: str
@@ -223,6 +230,7 @@ class Diagnosis:
     inputs: dict = field(default_factory=dict)
     frequency_scale_confirmed: bool = False
     other_bearings: dict = field(default_factory=dict)
+    impulsive: bool = False
 
     @property
     def evidence(self) -> dict:
@@ -255,6 +263,7 @@ class Diagnosis:
             "envelope_view": self.chosen.name,
             "kurtogram_best": {"level": self.kurtogram_best.level, "f_lo_hz": self.kurtogram_best.f_lo,
                                "f_hi_hz": self.kurtogram_best.f_hi, "kurtosis": self.kurtogram_best.kurtosis},
+            "impulsive": self.impulsive,
             "top_line": ({"freq_hz": top[0].peak.freq, "labels": top[0].names()} if top else None),
             "top_lines": [{"freq_hz": f, "amplitude": a, "over_floor_db": db, "explained_as": lab}
                           for f, a, db, lab in self.chosen.top_lines(10)],
@@ -433,6 +442,7 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
                "cpw": envelope_spectrum(cepstrum_prewhiten(x), fs),
                "raw": envelope_spectrum(x, fs)}
     kg = spectra["drs"].kurtogram
+    impulsive = bool(kg.best.kurtosis >= IMPULSIVE_KURTOSIS)
     found = {}
     for name, env in spectra.items():
         peaks = significant_peaks(env.spectrum, f_range, p_bin=p_bin)
@@ -463,11 +473,19 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
         chosen = by_name[max(closeness, key=closeness.get)]
         answer, route = "none", None
         confidence = float(1.0 - min(1.0, closeness[chosen.name]))
+        if impulsive:
+            confidence = min(confidence, 0.5)
     reasons = [f"decided by the {ROUTES[route]} envelope" + (
         f" ({chosen.envelope.band[0]:.0f}-{chosen.envelope.band[1]:.0f} Hz, AR order {ar_order})"
         if route == "drs" else "") if route else
         "no route that removed the discrete part of the signal (drs, cpw) shows a fault comb beating "
         "its surrogates by the margin"]
+    if answer == "none" and impulsive:
+        reasons.append(
+            f"but the AR residual is impulsive (spectral kurtosis {kg.best.kurtosis:.1f} in {kg.best.f_lo:.0f}-"
+            f"{kg.best.f_hi:.0f} Hz; from {IMPULSIVE_KURTOSIS:g} its power comes in bursts): impacts without this "
+            "bearing's periodicities, so `none` is uncertain - a rolling element's defect strikes only when it "
+            "faces a race, so its impacts need not be periodic; electrical spikes and looseness are impulsive too")
     reasons += [_describe(chosen.evidence[f], min_excess) for f in FAULTS]
     for v in views:
         for s in v.present():
@@ -490,4 +508,4 @@ def diagnose(x, fs: float, bearing: BallBearing, *, shaft_hz: float | None = Non
               "line_hz": line_hz, "tolerance": tolerance, "min_excess": min_excess, "p_bin": p_bin,
               "other_bearings": {n: b.name for n, b in others.items()}, "ar_order": ar_order}
     return Diagnosis(answer, float(confidence), route, float(shaft_hz), shaft_source, cf, chosen, tuple(views),
-                     kg.best, speed, reasons, warnings, inputs, bool(scale_confirmed), others_present)
+                     kg.best, speed, reasons, warnings, inputs, bool(scale_confirmed), others_present, impulsive)

@@ -29,6 +29,17 @@ import scipy.signal
 from bearingsim.errors import InputError
 from bearingsim.analysis.spectrum import _check_signal
 
+#: Spectral kurtosis from which a band's power comes in bursts [-]. A complex envelope whose power
+#: is on (constant) a fraction d of the time and off otherwise has K = 1/d - 2 (from the definition
+#: above: <|c|^4> = d A^4, <|c|^2>^2 = d^2 A^4), so K >= 1 means bursts that fill at most a third
+#: of the time; noise under the bursts lowers K, so a noisy band must be burstier still. Gaussian
+#: noise gives 0 (its estimate's spread is 2/sqrt(N), under 0.05 for a 10 s band of 200 Hz or
+#: more), a steady sinusoid -1. A physical definition of "impulsive", not fitted to records;
+#: measured afterwards in diagnose's bands (3 x the highest fault frequency wide or more): 60
+#: synthetic healthy machines (shaft-modulated noise, lines) 0.15 median, 0.46 largest; CWRU 97
+#: (healthy) 0.44; the faulty development records diagnose answers `none` for, 4.2-259 (but 307, 0.9).
+IMPULSIVE_KURTOSIS = 1.0
+
 _BINARY_TAPS = 33
 _TERNARY_TAPS = 49
 

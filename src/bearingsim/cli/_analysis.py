@@ -291,6 +291,7 @@ def diagnose(
                     "diagnosis": d.diagnosis, "confidence": d.confidence, "route": d.route,
                     "slip": d.evidence[d.diagnosis].slip if d.diagnosis != "none" else None,
                     "fault_lines": _fault_lines(d), "rpm": d.shaft_hz * 60, "shaft_source": d.shaft_source,
+                    "impulsive": d.impulsive,
                     **_record_stats(sig.samples)})
         rows.append(out)
     if json_out:
@@ -302,6 +303,7 @@ def diagnose(
         slip = f"{r['slip']:+.2%}" if r["slip"] is not None else "-"
         typer.echo(f"{Path(r['file']).name[:24]:24s} {r['diagnosis']:9s} {r['confidence']:5.2f} {r['route'] or '-':5s} "
                    f"{slip:>7s} {r['rpm']:7.1f} {r['rms']:9.4g} {r['kurtosis']:6.2f} {r['crest_factor']:6.2f}  "
+                   + ("impulsive, no fault comb: " if r["diagnosis"] == "none" and r["impulsive"] else "")
                    + ", ".join(r["fault_lines"]))
 
 
