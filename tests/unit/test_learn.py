@@ -38,6 +38,27 @@ def test_model_round_trips_and_cross_validates(tmp_path):
     assert back.predict(x[:1]) == m.predict(x[:1]) and set(back.classes) == set(CLASSES)
 
 
+def test_the_strongest_regularisation_within_one_standard_error_of_the_best_is_kept():
+    from bearingsim.learn.model import one_standard_error_choice
+
+    # C=1 is better than C=0.1 by less than its standard error: 0.1 is kept (ESL Sect. 7.10.1)
+    assert one_standard_error_choice([(0.1, 0.833, 0.02), (1.0, 0.837, 0.022), (10.0, 0.816, 0.02)]) == 0.1
+    # by more than one standard error: the better one
+    assert one_standard_error_choice([(0.1, 0.70, 0.02), (1.0, 0.80, 0.02), (10.0, 0.79, 0.02)]) == 1.0
+    # the best itself when nothing weaker-regularised is close
+    assert one_standard_error_choice([(0.1, 0.5, 0.01), (1.0, 0.6, 0.01), (10.0, 0.9, 0.01)]) == 10.0
+
+
+def test_the_kept_c_and_its_standard_error_are_recorded():
+    x, y = _clusters()
+    m = fit_model(x, y)
+    cv = m.training["cross_validation"]
+    assert all(v["standard_error"] >= 0 for v in cv.values())
+    best = max(v["accuracy"] for v in cv.values())
+    kept = cv[f"C={m.training['C']:g}"]
+    assert kept["accuracy"] >= best - max(v["standard_error"] for v in cv.values() if v["accuracy"] == best)
+
+
 def _rewrite(p, edit):
     doc = json.loads(p.read_text())
     doc.pop("sha256")

@@ -46,8 +46,9 @@ def train_cmd(
     cv = model.training["cross_validation"]
     typer.echo(f"trained on {model.training['n_cases']} simulated cases {model.training['counts']}")
     for k, v in cv.items():
-        typer.echo(f"  {v['folds']}-fold cross-validated accuracy ({k}): {v['accuracy']:.3f}"
-                   + ("  <- kept" if k == f"C={model.training['C']:g}" else ""))
+        typer.echo(f"  {v['folds']}-fold cross-validated accuracy ({k}): {v['accuracy']:.3f} +- "
+                   f"{v['standard_error']:.3f}" + ("  <- kept (one-standard-error rule)"
+                                                   if k == f"C={model.training['C']:g}" else ""))
     typer.echo(f"  wrote {out}")
 
 

@@ -25,9 +25,13 @@ from bearingsim.errors import InputError
 FORMAT = "bearingsim-classifier"
 #: The diagnoses a model gives (a healthy case is "none", as bearingsim diagnose says).
 CLASSES = ("none", "outer", "inner", "ball")
-#: Inverse regularisation strengths tried (scikit-learn's C, on standardised features): the one
-#: with the best cross-validated accuracy on the *training* (simulated) set is kept, a tie going
-#: to the smaller C (the stronger regularisation, the smoother model); real records play no part.
+#: Inverse regularisation strengths tried (scikit-learn's C, on standardised features), from the
+#: strongest regularisation to the weakest. The kept one follows the one-standard-error rule
+#: (Hastie, Tibshirani & Friedman 2009, Sect. 7.10.1): the smallest C whose cross-validated
+#: accuracy on the *training* (simulated) set is within one standard error (over the folds) of
+#: the best; real records play no part. A difference smaller than the folds' own scatter does not
+#: show that the weaker regularisation generalises better, and a smoother model is less tied to
+#: the simulator's particulars.
 C_GRID = (0.1, 1.0, 10.0)
 
 
@@ -69,8 +73,9 @@ def _digest(payload: dict) -> str:
 
 def fit_model(x, labels, *, folds: int = 5, seed: int = 0, training: dict | None = None) -> Model:
     """Train on feature rows ``x`` (n, n_features) with labels in :data:`CLASSES`: the stratified
-    ``folds``-fold cross-validated accuracy and confusion at every C of :data:`C_GRID` go into
-    ``training["cross_validation"]``, and the model is fitted on all rows at the best C."""
+    ``folds``-fold cross-validated accuracy, its standard error over the folds and the confusion at
+    every C of :data:`C_GRID` go into ``training["cross_validation"]``, and the model is fitted on
+    all rows at the C the one-standard-error rule keeps (:data:`C_GRID`)."""
     from sklearn.linear_model import LogisticRegression
     from sklearn.metrics import confusion_matrix
     from sklearn.model_selection import StratifiedKFold, cross_val_predict
@@ -95,14 +100,17 @@ def fit_model(x, labels, *, folds: int = 5, seed: int = 0, training: dict | None
         return make_pipeline(StandardScaler(), LogisticRegression(C=c, max_iter=5000))
 
     cv = {}
-    best = None
+    splitter = StratifiedKFold(k, shuffle=True, random_state=seed)
+    tests = [test for _, test in splitter.split(x, y)]
     for c in C_GRID:
-        pred = cross_val_predict(pipe(c), x, y, cv=StratifiedKFold(k, shuffle=True, random_state=seed))
-        acc = float(np.mean(pred == y))
-        cv[f"C={c:g}"] = {"accuracy": acc, "folds": k,
+        pred = cross_val_predict(pipe(c), x, y, cv=splitter)
+        fold_acc = np.array([np.mean(pred[t] == y[t]) for t in tests])
+        cv[f"C={c:g}"] = {"accuracy": float(np.mean(pred == y)), "folds": k,
+                          "standard_error": float(fold_acc.std(ddof=1) / math.sqrt(k)),
                           "confusion": confusion_matrix(y, pred, labels=present).tolist(), "labels": present}
-        if best is None or acc > best[1]:
-            best = (c, acc)
+    chosen = one_standard_error_choice([(c, cv[f"C={c:g}"]["accuracy"], cv[f"C={c:g}"]["standard_error"])
+                                        for c in C_GRID])
+    best = (chosen, cv[f"C={chosen:g}"]["accuracy"])
     final = pipe(best[0]).fit(x, y)
     scaler, lr = final[0], final[1]
     # one row per class of CLASSES present, in the order scikit-learn holds them
@@ -117,6 +125,14 @@ def fit_model(x, labels, *, folds: int = 5, seed: int = 0, training: dict | None
     scale = np.where(scaler.scale_ > 0, scaler.scale_, 1.0)
     return Model(classes, np.asarray(scaler.mean_, float), np.asarray(scale, float), np.asarray(coef, float),
                  np.asarray(intercept, float), definition(), info, __version__)
+
+
+def one_standard_error_choice(scores) -> float:
+    """The one-standard-error rule (Hastie, Tibshirani & Friedman 2009, Sect. 7.10.1) over
+    ``scores`` = [(C, accuracy, standard error)] ordered from the strongest regularisation: the
+    first C whose accuracy is at least the best accuracy minus the best one's standard error."""
+    best_acc, best_se = max(((a, se) for _, a, se in scores), key=lambda t: t[0])
+    return next(c for c, a, _ in scores if a >= best_acc - best_se)
 
 
 def save_model(model: Model, path) -> None:
