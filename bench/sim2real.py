@@ -63,7 +63,6 @@ def main() -> int:
         return 0
     from bearingsim.analysis.diagnose import diagnose
     from bearingsim.bearing.catalog import get_bearing
-    from bearingsim.learn.features import features
     from bearingsim.learn.model import fit_model, load_model
 
     store = Path(args.store)
@@ -83,8 +82,8 @@ def main() -> int:
         sig = devset.read(r)
         bearing = get_bearing(r["bearing"])
         t = time.perf_counter()
-        f = features(sig.samples, sig.fs, bearing, sig.shaft_hz)
         m = models[r["set"]]
+        f = m.record_features(sig.samples, sig.fs, bearing, sig.shaft_hz)  # at the training rate
         sim = m.predict(f)[0]
         t_classify.append((time.perf_counter() - t) * 10.0 / sig.duration)
         d = diagnose(sig.samples, sig.fs, bearing, shaft_hz=sig.shaft_hz,

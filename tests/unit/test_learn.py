@@ -124,3 +124,45 @@ def test_simulated_and_measured_outer_race_fault_show_the_same_family(data_dir):
         # the outer-race comb clearly above the floor and above the inner-race one, in both
         assert raw["bpfo"] > 20 and raw["bpfo"] > raw["bpfi"] + 10, raw
     assert math.isfinite(f_sim[NAMES.index("kurtosis")])
+
+
+def _model_at(fs):
+    x, y = _clusters()
+    return fit_model(x, y, training={"fs": fs})
+
+
+def test_a_record_faster_than_the_training_rate_is_scored_at_the_training_rate():
+    # CWRU 97 at 48 kHz against a 12 kHz-trained model: its most impulsive band was 12.00-12.25 kHz,
+    # whose envelope held a line at 2 x BPFO that no 12 kHz case can have. Here: a healthy machine
+    # (12 kHz content) plus noise in 11.9-12.3 kHz whose power is peaked at 2 x BPFO.
+    from scipy.signal import butter, resample_poly, sosfiltfilt
+
+    from bearingsim.analysis.synthetic import healthy_signal
+    from bearingsim.bearing.catalog import get_bearing
+    from bearingsim.bearing.kinematics import characteristic_frequencies
+
+    b, fr = get_bearing("skf-6205-2rs-jem"), 29.93
+    bpfo = characteristic_frequencies(b, fr).bpfo_hz
+    x12 = healthy_signal(fs=12_000.0, duration=4.0, shaft_hz=fr, seed=5)
+    x48 = resample_poly(x12, 4, 1)
+    t = np.arange(x48.size) / 48_000.0
+    hf = sosfiltfilt(butter(4, (11_900.0, 12_300.0), "bandpass", fs=48_000.0, output="sos"),
+                     np.random.default_rng(6).normal(size=x48.size))
+    x48 = x48 + 5.0 * hf / hf.std() * (1 + np.cos(2 * np.pi * 2 * bpfo * t)) ** 2
+    m = _model_at(12_000.0)
+    i = NAMES.index("bpfo_h2_band")
+    raw = features(x48, 48_000.0, b, fr)
+    at_training_rate = m.record_features(x48, 48_000.0, b, fr)
+    assert raw[i] > 15.0  # the modulation above 6 kHz, seen at 48 kHz
+    assert at_training_rate[i] < raw[i] - 10.0  # gone at 12 kHz: it is above the training band
+    np.testing.assert_allclose(at_training_rate, features(resample_poly(x48, 1, 4), 12_000.0, b, fr))
+    np.testing.assert_allclose(m.record_features(x12, 12_000.0, b, fr), features(x12, 12_000.0, b, fr))
+
+
+def test_a_record_slower_than_the_training_rate_is_refused():
+    from bearingsim.bearing.catalog import get_bearing
+
+    m = _model_at(48_000.0)
+    with pytest.raises(InputError, match="fs.*48000"):
+        m.record_features(np.random.default_rng(0).normal(size=24_000), 12_000.0, get_bearing("skf-6205-2rs-jem"),
+                          29.93)

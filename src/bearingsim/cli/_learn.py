@@ -66,7 +66,6 @@ def classify_cmd(
 
     from bearingsim.cli._analysis import _read, _shaft
     from bearingsim.cli._common import bearing_entry, precheck
-    from bearingsim.learn.features import features
     from bearingsim.learn.model import load_model
 
     precheck(inputs=files, fs={"fs": fs})
@@ -76,7 +75,7 @@ def classify_cmd(
     for path in tqdm(files, desc="classify", unit="file", disable=len(files) < 3 or json_out, leave=False):
         sig = _read(path, fs, channel)
         fr, src = _shaft(sig, rpm, False, 50.0)
-        p = m.probabilities(features(sig.samples, sig.fs, entry.bearing, fr))[0]
+        p = m.probabilities(m.record_features(sig.samples, sig.fs, entry.bearing, fr))[0]
         best = int(p.argmax())
         rows.append({"file": sig.source, "channel": sig.channel, "diagnosis": m.classes[best],
                      "confidence": float(p[best]), "probabilities": dict(zip(m.classes, map(float, p))),

@@ -75,6 +75,32 @@ def features(x, fs: float, bearing, shaft_hz: float) -> np.ndarray:
     return np.median(np.asarray(rows), axis=0)
 
 
+def at_rate(x, fs: float, target_fs: float | None) -> tuple[np.ndarray, float]:
+    """The signal at (about) ``target_fs``, the rate a model was trained at, and the rate reached.
+
+    The features of a record are computed at the model's training rate so that the kurtogram
+    searches the same bands: a 48 kHz record has a 12-24 kHz range that a model trained on 12 kHz
+    simulations never saw, and there its most impulsive band can be a narrow one whose envelope
+    holds beats of tones at nothing the bearing does (CWRU 97: 12.00-12.25 kHz, a line at 2 x BPFO).
+    Polyphase resampling with its anti-aliasing filter (``scipy.signal.resample_poly``), the
+    ratio a fraction of terms up to 1000 (the rate reached is returned and used, so the frequency
+    scale stays exact). A record below the training rate is refused: it lacks bands the model
+    learnt from, and zero-filled ones would not be a measurement.
+    """
+    from fractions import Fraction
+
+    from scipy.signal import resample_poly
+
+    if target_fs is None or abs(fs / target_fs - 1.0) < 1e-6:
+        return np.asarray(x, dtype=float), float(fs)
+    if fs < target_fs:
+        raise InputError("fs", fs, f"at least the model's training rate, {target_fs:g} Hz (a record sampled "
+                                   "slower lacks bands the model learnt from)")
+    ratio = Fraction(target_fs / fs).limit_denominator(1000)
+    y = resample_poly(np.asarray(x, dtype=float), ratio.numerator, ratio.denominator)
+    return y, float(fs) * ratio.numerator / ratio.denominator
+
+
 def segment_features(x, fs: float, bearing, shaft_hz: float) -> np.ndarray:
     """The features of one segment (module docstring)."""
     from bearingsim.analysis.kurtogram import fast_kurtogram

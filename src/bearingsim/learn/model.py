@@ -56,6 +56,20 @@ class Model:
         e = np.exp(logits)
         return e / e.sum(axis=1, keepdims=True)
 
+    @property
+    def fs(self) -> float | None:
+        """Sampling rate of the simulated cases it was trained on [Hz] (None if not recorded)."""
+        fs = self.training.get("fs")
+        return None if fs is None else float(fs)
+
+    def record_features(self, x, fs: float, bearing, shaft_hz: float) -> np.ndarray:
+        """The features of a measured record at this model's training rate
+        (:func:`bearingsim.learn.features.at_rate`, then :func:`~bearingsim.learn.features.features`)."""
+        from bearingsim.learn.features import at_rate, features
+
+        y, fs_used = at_rate(x, fs, self.fs)
+        return features(y, fs_used, bearing, shaft_hz)
+
     def predict(self, x) -> list[str]:
         return [self.classes[i] for i in np.argmax(self.probabilities(x), axis=1)]
 
