@@ -21,12 +21,22 @@ HELPER = Path(__file__).with_name("interrupt_helper.py")
 LONG_SIM = ["simulate", "--duration", "1000", "--discard", "0.01", "--fs", "2kHz", "--balls", "inertial"]
 
 
+def _as_from_a_terminal():
+    """preexec_fn: the child starts with SIGINT at its default and unblocked, as a command typed
+    in a terminal does. A child inherits its parent's ignored signals and signal mask through
+    exec, and the suite's are not ours to assume: a suite started as a background job of a
+    non-interactive shell (`bash .ci/fresh-check &`, and a CI runner may do the same) runs with
+    SIGINT ignored (POSIX), and the child then survived its Ctrl-C (exit 0, "survived")."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
 def _start(tmp_path, mode, *args):
     env = dict(os.environ, PYTHONPATH=str(SRC))
     marker = tmp_path / "m"
     proc = subprocess.Popen([sys.executable, str(HELPER), str(marker), mode, *map(str, args)], env=env,
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_as_from_a_terminal)
     return proc, marker
 
 
@@ -131,7 +141,7 @@ def test_ctrl_c_while_the_command_line_starts_is_one_line(delay):
         pytest.skip("the bearingsim console script is not installed in this environment")
     env = dict(os.environ, PYTHONPROFILEIMPORTTIME="1")
     p = subprocess.Popen([exe, "frequencies", "--bearing", "6205", "--rpm", "1500"], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, env=env)
+                         stderr=subprocess.PIPE, text=True, env=env, preexec_fn=_as_from_a_terminal)
     seen = []
     try:
         for line in p.stderr:
@@ -170,7 +180,7 @@ def test_ctrl_c_between_the_scripts_import_and_main_is_one_line(when):
         "print('survived', flush=True)\n"
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
-                       env=dict(os.environ, PYTHONPATH=str(SRC)))
+                       env=dict(os.environ, PYTHONPATH=str(SRC)), preexec_fn=_as_from_a_terminal)
     assert "Traceback" not in r.stderr, r.stderr
     if ignore:
         assert r.returncode == 0 and "survived" in r.stdout, (r.returncode, r.stderr)
