@@ -36,3 +36,10 @@ def test_the_line_frequency_does_not_capture_the_estimate():
     x, fs = _machine(24.0, seed=1)
     est = estimate_shaft_speed(x, fs, nominal_hz=25.0, line_hz=50.0)
     assert est.shaft_hz == pytest.approx(24.0, rel=0.002)
+
+
+def test_a_maximum_on_the_edge_of_the_search_is_not_taken_when_there_is_an_interior_one():
+    from bearingsim.analysis.speed import _interior_argmax
+
+    assert _interior_argmax(np.array([9.0, 5.0, 6.0, 7.0, 3.0])) == 3  # the edge's 9 is not a peak
+    assert _interior_argmax(np.array([1.0, 2.0, 3.0])) == 2  # no interior maximum: the edge after all

@@ -82,6 +82,20 @@ def test_shaft_speed_from_the_spectrum_agrees_with_the_stored_rpm(data_dir, key)
     assert est.rpm == pytest.approx(s.shaft_hz * 60, rel=0.002)
 
 
+@pytest.mark.parametrize("key", ["cwru105", "cwru130"])
+@pytest.mark.parametrize("part", ["first half", "second half"])
+def test_the_speed_search_does_not_stop_at_its_edge_on_half_a_record(data_dir, key, part):
+    # 5 s of 105 or 130 with the search at +-10 % of the stored speed: the unweighted harmonic sum
+    # peaked at the -10 % edge (0.9 fr puts harmonic 4 on the 6205's BPFO = 3.585 fr); an edge is
+    # not a located maximum, and the fundamental's weight keeps the shaft's own comb ahead.
+    f, fs, _, line = RECORDS[key]
+    s = read_signal(data_dir / f, fs=fs)
+    n = s.samples.size // 2
+    x = s.samples[:n] if part == "first half" else s.samples[n:]
+    est = estimate_shaft_speed(x, s.fs, nominal_hz=s.shaft_hz, line_hz=line)
+    assert est.shaft_hz == pytest.approx(s.shaft_hz, rel=0.005)
+
+
 def test_a_wrong_sampling_rate_is_flagged(data_dir):
     # 130 is a 12 kHz record; read at 48 kHz every line moves x4 and the shaft line disappears
     # from where the stored rpm puts it

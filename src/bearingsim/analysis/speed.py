@@ -126,8 +126,8 @@ def estimate_shaft_speed(x=None, fs: float | None = None, *, nominal_hz: float |
     if line_hz is not None:
         m = np.rint(fk / line_hz)
         h = np.where((m >= 1) & (np.abs(fk - m * line_hz) <= 0.005 * fk), 0.0, h)
-    score = h.sum(axis=1)
-    f0 = float(cand[int(np.argmax(score))])
+    score = (h * COMPRESSION ** (k - 1)).sum(axis=1)
+    f0 = float(cand[_interior_argmax(score)])
     # refinement: interpolated peak of each harmonic near k f0
     used, num, den = [], 0.0, 0.0
     for kk in k:
@@ -150,6 +150,19 @@ def estimate_shaft_speed(x=None, fs: float | None = None, *, nominal_hz: float |
         used.append(int(kk))
     f_est = num / den if den > 0 else f0
     return SpeedEstimate(float(f_est), (float(lo), float(hi)), tuple(used), float(score.max()))
+
+
+def _interior_argmax(score: np.ndarray) -> int:
+    """Index of the largest local maximum of ``score`` inside the searched range.
+
+    A maximum on the range's edge is not a located peak: the score still rises outside the range,
+    so it belongs to a comb centred elsewhere (on short records, 0.9 fr puts harmonic 4 on the
+    6205's BPFO = 3.585 fr and wins at the -10 % edge). The edge is taken only when the score has
+    no interior maximum at all."""
+    inner = np.nonzero((score[1:-1] >= score[:-2]) & (score[1:-1] >= score[2:]))[0] + 1
+    if inner.size == 0:
+        return int(np.argmax(score))
+    return int(inner[np.argmax(score[inner])])
 
 
 #: Weight of harmonic k in the blind search: COMPRESSION^(k-1) (Hermes' subharmonic summation;
