@@ -104,3 +104,26 @@ def test_a_wrong_sampling_rate_is_flagged(data_dir):
     assert any("frequency scale is not confirmed" in w for w in d.warnings)
     assert not d.frequency_scale_confirmed
     assert _diag(data_dir, "cwru130")[1].frequency_scale_confirmed
+
+
+@pytest.mark.parametrize("rel, fs, channel, brg", [("cwru/130.mat", 12_000, "DE", CWRU_DE),
+                                                   ("cwru-fe/294.mat", 12_000, "FE", "skf-6203-2rs-jem"),
+                                                   ("cwru-fe/313.mat", 12_000, "FE", "skf-6203-2rs-jem")])
+def test_classify_and_spectrum_estimate_a_wav_copys_speed_as_diagnose_does(data_dir, tmp_path, rel, fs, channel,
+                                                                           brg):
+    # `classify` and `spectrum` used a plain harmonic sum over 5-100 Hz when the file has no speed:
+    # 130 as WAV came out at 718 rpm, 294 and 313 at about 5500 rpm (then called inner).
+    import numpy as np
+    import scipy.io.wavfile
+
+    from bearingsim.cli._analysis import _shaft
+
+    if not (data_dir / rel).exists():
+        pytest.skip(f"{rel} not in the data folder")
+    s = read_signal(data_dir / rel, fs=fs, channel=channel)
+    wav = tmp_path / "copy.wav"
+    scipy.io.wavfile.write(wav, int(fs), (s.samples / np.abs(s.samples).max() * 32000).astype(np.int16))
+    copy = read_signal(wav)
+    assert copy.shaft_hz is None
+    fr, src = _shaft(copy, None, False, 60.0, get_bearing(brg))
+    assert src == "estimated" and fr == pytest.approx(s.shaft_hz, rel=0.005)

@@ -84,16 +84,20 @@ def _read(path: str, fs, channel):
     return check_record(read_signal(path, fs=fs, channel=channel))
 
 
-def _shaft(sig, rpm: str | None, estimate: bool, line_hz: float):
-    """Shaft speed [Hz] and where it came from."""
+def _shaft(sig, rpm: str | None, estimate: bool, line_hz: float, bearing=None):
+    """Shaft speed [Hz] and where it came from. Without a speed, the blind estimate that
+    ``diagnose`` uses (subharmonic summation, then the comb's own origin among the shaft
+    harmonics and ``bearing``'s lines): a plain harmonic sum over 5-100 Hz put CWRU 130 as a WAV
+    file at 718 rpm and the fan-end 294 at 5508 rpm."""
     from bearingsim.analysis import estimate_shaft_speed
+    from bearingsim.analysis.speed import estimate_shaft_speed_blind
 
     if rpm is not None:
         fr, src = speed_hz(rpm), "given"
     elif sig.shaft_hz is not None:
         fr, src = sig.shaft_hz, "file"
     else:
-        est = estimate_shaft_speed(sig.samples, sig.fs, line_hz=line_hz)
+        est = estimate_shaft_speed_blind(sig.samples, sig.fs, bearing=bearing, line_hz=line_hz)
         return est.shaft_hz, "estimated"
     if estimate:
         est = estimate_shaft_speed(sig.samples, sig.fs, nominal_hz=fr, line_hz=line_hz)
@@ -139,7 +143,7 @@ def spectrum(
     if band is not None and not envelope:
         raise InputError("band", band, "only together with --envelope")
     sig = _read(file, fs, channel)
-    fr, src = _shaft(sig, rpm, estimate_speed, line_hz)
+    fr, src = _shaft(sig, rpm, estimate_speed, line_hz, entry.bearing)
     cf = characteristic_frequencies(entry.bearing, fr)
     top_fault = max(cf.bpfi_hz, cf.two_bsf_hz)
     if rng is not None and rng[1] > sig.fs / 2:

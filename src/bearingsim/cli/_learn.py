@@ -59,22 +59,24 @@ def classify_cmd(
     fs: str = typer.Option(None, "--fs", help="Sampling rate, if the file does not store it (CWRU: 12000)."),
     rpm: str = typer.Option(None, "--rpm", help="Shaft speed, if the file does not store it (else estimated)."),
     channel: str = typer.Option(None, "--channel", help="Channel (CWRU DE/FE/BA, a CSV column, ...)."),
+    line: str = typer.Option("50", "--line", help="Mains frequency (50 or 60 Hz), kept out of a speed estimate."),
     json_out: bool = typer.Option(False, "--json", help="A list of {file, diagnosis, confidence, probabilities}."),
 ) -> None:
     """Classify measured records with a model trained on simulation: outer / inner / ball / none."""
     from tqdm import tqdm
 
-    from bearingsim.cli._analysis import _read, _shaft
+    from bearingsim.cli._analysis import _line, _read, _shaft
     from bearingsim.cli._common import bearing_entry, precheck
     from bearingsim.learn.model import load_model
 
     precheck(inputs=files, fs={"fs": fs})
+    line_hz = _line(line)
     m = load_model(model)
     entry = bearing_entry(bearing)
     rows = []
     for path in tqdm(files, desc="classify", unit="file", disable=len(files) < 3 or json_out, leave=False):
         sig = _read(path, fs, channel)
-        fr, src = _shaft(sig, rpm, False, 50.0)
+        fr, src = _shaft(sig, rpm, False, line_hz, entry.bearing)
         p = m.probabilities(m.record_features(sig.samples, sig.fs, entry.bearing, fr))[0]
         best = int(p.argmax())
         rows.append({"file": sig.source, "channel": sig.channel, "diagnosis": m.classes[best],
