@@ -179,6 +179,21 @@ def test_csv_by_name_index_and_time_column(tmp_path):
     assert read_signal(p, column="other", fs=1000).fs == 1000.0
 
 
+@pytest.mark.parametrize("header, n_cols", [("accel [g]", 1), ("time [s]  accel [g]", 2), ("time (s) accel", 2)])
+def test_whitespace_text_keeps_a_bracketed_unit_with_its_name(tmp_path, header, n_cols):
+    # "accel [g]" is how a column states its unit; split on whitespace it read as two names, and a
+    # one-column file was refused ("2 columns in every row")
+    t = np.arange(400) / 2000.0
+    a = np.sin(2 * np.pi * 50 * t)
+    p = tmp_path / "x.txt"
+    np.savetxt(p, a[:, None] if n_cols == 1 else np.column_stack([t, a]), header=header, comments="")
+    s = read_signal(p, fs=2000.0 if n_cols == 1 else None)
+    np.testing.assert_allclose(s.samples, a)
+    assert s.fs == pytest.approx(2000.0)
+    if "[g]" in header:
+        assert s.channel == "accel [g]" and s.units == "g"
+
+
 def test_csv_headerless_needs_fs(tmp_path):
     p = tmp_path / "x.txt"
     np.savetxt(p, np.random.default_rng(0).normal(size=100))

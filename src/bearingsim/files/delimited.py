@@ -25,6 +25,19 @@ def _sniff(first_line: str) -> str | None:
     return None
 
 
+def _split_words(line: str) -> list[str]:
+    """Fields of a whitespace-delimited line, a bracketed unit kept with its name: the header
+    ``time [s]  accel [g]`` is two columns, not four (``accel [g]`` is how a column states its
+    unit, and a one-column file's header would otherwise read as two names)."""
+    out: list[str] = []
+    for word in line.split():
+        if out and word[:1] in "[(" and not _is_number(out[-1]):
+            out[-1] = f"{out[-1]} {word}"
+        else:
+            out.append(word)
+    return out
+
+
 def _is_number(token: str) -> bool:
     try:
         float(token)
@@ -64,7 +77,7 @@ def read_csv(path, *, fs=None, column: str | int | None = None, time_column: str
     if not first.strip():
         raise InputError("file", str(path), "a text file with at least one row of numbers")
     delim = _sniff(first)
-    tokens = [t.strip().strip('"').strip("'") for t in (first.split(delim) if delim else first.split())]
+    tokens = [t.strip().strip('"').strip("'") for t in (first.split(delim) if delim else _split_words(first))]
     header = not all(_is_number(t) for t in tokens if t)
     names = tokens if header else [str(i) for i in range(len(tokens))]
     try:
