@@ -31,12 +31,18 @@ def _as_from_a_terminal():
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
-def _start(tmp_path, mode, *args):
+def _as_a_background_job():
+    """preexec_fn: the child starts with SIGINT ignored, as `cmd &` in a non-interactive shell."""
+    _as_from_a_terminal()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _start(tmp_path, mode, *args, start=_as_from_a_terminal):
     env = dict(os.environ, PYTHONPATH=str(SRC))
     marker = tmp_path / "m"
     proc = subprocess.Popen([sys.executable, str(HELPER), str(marker), mode, *map(str, args)], env=env,
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True, preexec_fn=_as_from_a_terminal)
+                            start_new_session=True, preexec_fn=start)
     return proc, marker
 
 
@@ -74,6 +80,22 @@ def test_signal_during_simulate_leaves_nothing(tmp_path, sig):
     _, err = _finish(proc)
     assert proc.returncode == 128 + sig, (proc.returncode, err[-3000:])
     _one_line(err, f"interrupted ({signal.Signals(sig).name})")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.ready"]
+
+
+def test_a_command_started_with_sigint_ignored_keeps_ignoring_it_and_still_ends_on_sigterm(tmp_path):
+    # A background job of a non-interactive shell starts with SIGINT ignored, so that a Ctrl-C at
+    # the terminal spares it; the command's own handlers used to replace that and stop it.
+    proc, marker = _start(tmp_path, "plain", *LONG_SIM, "--out", tmp_path / "run.nc", start=_as_a_background_job)
+    _wait_for(Path(f"{marker}.ready"), proc)
+    time.sleep(1.0)  # inside main, simulating
+    os.killpg(proc.pid, signal.SIGINT)
+    time.sleep(1.0)
+    assert proc.poll() is None, ("stopped by an ignored SIGINT", proc.communicate())
+    os.killpg(proc.pid, signal.SIGTERM)
+    _, err = _finish(proc)
+    assert proc.returncode == 128 + signal.SIGTERM, (proc.returncode, err[-3000:])
+    _one_line(err, "interrupted (SIGTERM)")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.ready"]
 
 
