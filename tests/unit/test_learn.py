@@ -114,7 +114,7 @@ def test_simulated_and_measured_outer_race_fault_show_the_same_family(data_dir):
     o = resolve(rig.options, {"rpm": 1796, "fault": "outer", "defect_width": "0.007 in",
                               "defect_depth": "0.011 in", "defect_angle": "-90 deg", "duration": "1.1 s",
                               "discard": "0.1 s"})
-    sim = run_from_options(o, structure=rig.structure, lines=rig.lines)  # as simulate --rig
+    sim = run_from_options(o, rig=rig)  # as simulate --rig
     meas = read_signal(data_dir / "cwru" / "130.mat", fs=12000, channel="DE")
     fs_sim = sim.sensor_fs
     f_sim = features(sim.sensor, fs_sim, "skf-6205-2rs-jem", 1796 / 60)

@@ -8,7 +8,7 @@ import pytest
 
 from bearingsim.dynamics.structure import Structure
 from bearingsim.errors import InputError
-from bearingsim.studies.sweep.cases import build_inputs, expand, rig_structure
+from bearingsim.studies.sweep.cases import build_inputs, expand
 from bearingsim.studies.sweep.config import load_sweep
 from bearingsim.studies.sweep.runner import _time_axis
 
@@ -65,7 +65,7 @@ def test_rig_options_are_the_lowest_layer(files):
         assert c.origin["slip_jitter"] == "sweep.rig (rig.toml): rig.options.slip_jitter"
         assert c.origin["oversample"] == "base.oversample"
     assert _time_axis(sweep) == (0.35, 20000.0, 0.3)  # the rig's fs sets the shared time axis
-    inputs = build_inputs(cases[-1], sweep.config_dir, structure=rig_structure(sweep))
+    inputs = build_inputs(cases[-1], sweep.config_dir, rig=sweep.rig)
     assert isinstance(inputs.options["housing"], Structure) and inputs.options["housing"] == sweep.rig.structure
     assert inputs.options["sensor"].noise_density == pytest.approx(cases[-1].params["noise_density"])
     assert not inputs.pad_housing

@@ -117,6 +117,18 @@ def read_rig(path) -> Rig:
     return Rig(str(rig.get("name", p.stem)), dict(options), structure, dict(rig.get("fit", {})), lines)
 
 
+def on_rig(options: dict, rig, shaft_hz: float) -> dict:
+    """``simulate``'s keywords run on a rig (a :class:`Rig`, or a sweep's rig reference: anything
+    with ``structure`` and ``lines``): its modes carry the outer race (``housing``) and its sensor
+    records its background lines at the run's speed [Hz]; unchanged for ``rig`` None. What
+    ``simulate --rig`` and every case of a sweep on a rig run."""
+    from bearingsim.dynamics.background import with_lines
+
+    if rig is None:
+        return options
+    return {**with_lines(options, rig.lines, shaft_hz), "housing": rig.structure}
+
+
 def write_rig(rig: Rig, path) -> None:
     """Write a rig file atomically (temp file + rename)."""
     from bearingsim._files import atomic_write_text

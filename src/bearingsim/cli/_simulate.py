@@ -86,17 +86,15 @@ def resolve_options(flags: dict, config: str | None, rig=None) -> tuple[dict, di
     return o, cli
 
 
-def run_from_options(o: dict, *, progress: bool = False, structure=None, lines=()):
+def run_from_options(o: dict, *, progress: bool = False, rig=None):
     """Run the simulation that resolved options describe (:func:`bearingsim.options.build_run`),
-    on a rig's ``structure`` (:class:`bearingsim.dynamics.structure.Structure`) if given, its
-    sensor recording the rig's background ``lines`` (:mod:`bearingsim.dynamics.background`)."""
-    from bearingsim.dynamics.background import with_lines
+    on a ``rig`` if given (:func:`bearingsim.calibration.rig.on_rig`: its modes, its background
+    lines)."""
+    from bearingsim.calibration.rig import on_rig
     from bearingsim.dynamics.simulate import simulate
 
     run = build_run(o)
-    options = with_lines(dict(run.options), lines, run.operating.shaft_hz)
-    if structure is not None:
-        options["housing"] = structure
+    options = on_rig(dict(run.options), rig, run.operating.shaft_hz)
     return simulate(run.bearing, run.operating, run.defect, progress=progress, **options)
 
 
@@ -175,8 +173,7 @@ def simulate_cmd(**kw) -> None:
         raise InputError("plot", o["plot"], "a file name ending in .png")
     if o["out"] is not None and o["plot"] is not None and Path(o["out"]).resolve() == Path(o["plot"]).resolve():
         raise InputError("plot", o["plot"], "a file other than --out")
-    result = run_from_options(o, progress=kw["progress"], structure=rig.structure if rig is not None else None,
-                              lines=rig.lines if rig is not None else ())
+    result = run_from_options(o, progress=kw["progress"], rig=rig)
     if o["out"] is not None:
         result.save(o["out"])
     if o["plot"] is not None:

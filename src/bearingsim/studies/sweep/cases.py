@@ -165,18 +165,8 @@ def expand(sweep: Sweep, *, check: bool = True) -> tuple[Case, ...]:
                                   repeat, seed, MappingProxyType(origin)))
     if check:
         for case in cases:
-            build_inputs(case, sweep.config_dir, structure=rig_structure(sweep), lines=rig_lines(sweep))
+            build_inputs(case, sweep.config_dir, rig=sweep.rig)
     return tuple(cases)
-
-
-def rig_structure(sweep: Sweep):
-    """The structure every case of a sweep runs on: its rig's modes, or None."""
-    return sweep.rig.structure if sweep.rig is not None else None
-
-
-def rig_lines(sweep: Sweep) -> tuple:
-    """The background lines every case's sensor records: its rig's, or none."""
-    return sweep.rig.lines if sweep.rig is not None else ()
 
 
 @dataclass(frozen=True)
@@ -246,10 +236,11 @@ def _reraise(exc: InputError, case: Case, default_key: str | None = None):
     raise InputError(key_path(case, exc.field, default_key), exc.value, exc.allowed) from exc
 
 
-def build_inputs(case: Case, config_dir: str = ".", *, structure=None, lines=()) -> CaseInputs:
+def build_inputs(case: Case, config_dir: str = ".", *, rig=None) -> CaseInputs:
     """Build the bearing, operating point, defect and the keywords of ``simulate`` (solver,
     output, housing, slip, sensor) of one case, with :func:`bearingsim.options.build_run`.
-    On a rig (``structure``), the rig's modes carry the outer race, as ``simulate --rig`` does.
+    On a ``rig`` (``[sweep] rig``), the rig's modes carry the outer race and its sensor records the
+    rig's background lines, as ``simulate --rig`` does (:func:`bearingsim.calibration.rig.on_rig`).
 
     The objects validate their own values; their :class:`InputError` is re-raised with the
     config path of the offending key in front (e.g. ``vary.defect_depth[2]: defect.depth``).
@@ -260,10 +251,8 @@ def build_inputs(case: Case, config_dir: str = ".", *, structure=None, lines=())
         The case.
     config_dir : str
         Folder against which a relative bearing ``.toml`` path is resolved.
-    structure : bearingsim.dynamics.structure.Structure, optional
-        A rig's structural modes (``[sweep] rig``), passed to ``simulate`` as ``housing``.
-    lines : tuple of bearingsim.dynamics.background.BackgroundLine
-        A rig's background lines, which the case's sensor records.
+    rig : bearingsim.studies.sweep.config.RigRef, optional
+        The sweep's rig (its ``structure`` and ``lines``).
     """
     from bearingsim.options import build_run, complete
 
@@ -279,11 +268,9 @@ def build_inputs(case: Case, config_dir: str = ".", *, structure=None, lines=())
         run = build_run(values)
     except InputError as exc:
         _reraise(exc, case)
-    from bearingsim.dynamics.background import with_lines
+    from bearingsim.calibration.rig import on_rig
 
-    options = with_lines(dict(run.options), lines, run.operating.shaft_hz)
-    if structure is not None:  # parse_sweep refused housing keys with a rig
-        options["housing"] = structure
+    options = on_rig(dict(run.options), rig, run.operating.shaft_hz)  # parse_sweep refused housing keys with a rig
     # every case of a dataset has the same signals: where the sweep sets `housing`, a case
     # without one records the housing's motion as what it is, zero (the outer race is fixed)
     pad = "housing" in case.params and options["housing"] is None

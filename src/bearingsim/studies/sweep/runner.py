@@ -23,7 +23,7 @@ from typing import Any, Callable, Iterator
 
 from bearingsim._files import os_reason
 from bearingsim.errors import BearingsimError, InputError
-from bearingsim.studies.sweep.cases import Case, CaseInputs, build_inputs, key_path, rig_lines, rig_structure
+from bearingsim.studies.sweep.cases import Case, CaseInputs, build_inputs, key_path
 from bearingsim.studies.sweep.config import Sweep
 from bearingsim.studies.sweep.execute import execute_case, worker_version
 from bearingsim.studies.sweep.store import FAILED, OK, SweepStore, Windowing, check_store_path
@@ -601,8 +601,7 @@ def _run_open(store, sweep, cases, out, executor, workers, scheduler, progress, 
     done = store.records
     todo = [c for c in cases if c.index not in done or (retry_failed and done[c.index]["status"] != OK)]
     skipped = len(cases) - len(todo)
-    tasks = [build_inputs(c, sweep.config_dir, structure=rig_structure(sweep), lines=rig_lines(sweep))
-             for c in todo]
+    tasks = [build_inputs(c, sweep.config_dir, rig=sweep.rig) for c in todo]
     by_id = {c.case_id: c for c in todo}
     own = executor is None
     if own:
