@@ -15,14 +15,14 @@ from bearingsim.learn.model import CLASSES, _digest, fit_model, load_model, save
 
 
 
-def _clusters(n=40, seed=0):
-    """Four separable clusters in feature space (one per class)."""
+def _clusters(n=40, seed=0, spread=3.0):
+    """Four clusters in feature space (one per class), separable at the default spread."""
     rng = np.random.default_rng(seed)
     x, y = [], []
     for i, c in enumerate(CLASSES):
         centre = np.zeros(len(NAMES))
         centre[3 * i % len(NAMES)] = 30.0
-        x.append(centre + rng.normal(0, 3, (n, len(NAMES))))
+        x.append(centre + rng.normal(0, spread, (n, len(NAMES))))
         y += [c] * n
     return np.vstack(x), y
 
@@ -57,6 +57,26 @@ def test_the_kept_c_and_its_standard_error_are_recorded():
     best = max(v["accuracy"] for v in cv.values())
     kept = cv[f"C={m.training['C']:g}"]
     assert kept["accuracy"] >= best - max(v["standard_error"] for v in cv.values() if v["accuracy"] == best)
+
+
+def test_fit_model_keeps_the_c_the_one_standard_error_rule_picks_from_its_own_scores():
+    # Overlapping clusters, so that the C values score differently: the kept C is the rule's choice
+    # over the recorded accuracies and standard errors. (On this data, measured here, C = 1 scores
+    # best by one case of 160, less than a standard error, and C = 0.1 is kept: a fit that took the
+    # best accuracy fails; the scores themselves may move by a case on another machine, the rule's
+    # choice over them is what is checked.)
+    import warnings
+
+    from bearingsim.learn.model import C_GRID, one_standard_error_choice
+
+    x, y = _clusters(seed=5, spread=12.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = fit_model(x, y)
+    cv = m.training["cross_validation"]
+    assert any(v["standard_error"] > 0 for v in cv.values())
+    scores = [(c, cv[f"C={c:g}"]["accuracy"], cv[f"C={c:g}"]["standard_error"]) for c in C_GRID]
+    assert m.training["C"] == one_standard_error_choice(scores)
 
 
 def _rewrite(p, edit):
